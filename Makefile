@@ -1,0 +1,97 @@
+# rlarm - reinforcement-learning torque control of a two-link arm (Tham & Prager 1992).
+#
+# Layers, as the tree shows them:
+#   CORE     firmware/core/   freestanding C99: CMAC, learner, reward, PRNG
+#   CTRL     firmware/ctrl/   freestanding control loop for the MCU
+#   TRAINER  trainer/         hosted: arm simulator, scenario, training, files, CLI
+#   TESTS    tests/           Check unit tests of all of the above
+#   TOOLS    tools/           numpy analysis, export, gnuplot figures
+#
+# Main targets: train check bench firmware pil export figures fuzz clean.
+
+CC       ?= gcc
+CASE     ?= case2
+SEED     ?= 1
+OUT      ?= runs/$(CASE)
+BUILD    := build
+PYTHON   := $(shell for p in /usr/bin/python3 python3; do $$p -c 'import numpy' >/dev/null 2>&1 && { echo $$p; break; }; done)
+DEPS     := sh tools/deps.sh
+
+# Bit-identical float arithmetic on every target: no fused multiply-add, no
+# fast-math. Warnings are errors everywhere; the freestanding code gets the
+# strictest list.
+FPFLAGS  := -ffp-contract=off -fno-fast-math
+WARN     := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wundef \
+            -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wdouble-promotion
+CORE_WARN := $(WARN) -Wconversion -Wfloat-conversion
+OPT      ?= -O2
+CFLAGS   ?= $(OPT) -g
+INC      := -Iinclude -Itrainer
+HOST_CFLAGS = $(CFLAGS) $(FPFLAGS) $(INC) -D_POSIX_C_SOURCE=200809L -MMD -MP
+
+CORE_SRC    := $(wildcard firmware/core/*.c)
+CTRL_SRC    := $(wildcard firmware/ctrl/*.c)
+TRAINER_SRC := $(filter-out trainer/main.c,$(wildcard trainer/*.c))
+TEST_SRC    := $(wildcard tests/check_*.c)
+
+# obj DIR, SOURCES -> object paths under DIR
+obj = $(patsubst %.c,$(1)/%.o,$(2))
+
+CORE_O    := $(call obj,$(BUILD)/host,$(CORE_SRC) $(CTRL_SRC))
+TRAINER_O := $(call obj,$(BUILD)/host,$(TRAINER_SRC))
+MAIN_O    := $(call obj,$(BUILD)/host,trainer/main.c)
+TEST_O    := $(call obj,$(BUILD)/host,$(TEST_SRC) tests/run_tests.c)
+
+.PHONY: all train check check-unit bench clean deps-build deps-check
+all: $(BUILD)/rlarm
+
+deps-build:
+	@$(DEPS) build
+deps-check:
+	@$(DEPS) check
+
+$(BUILD)/host/firmware/%.o: firmware/%.c Makefile | deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(CORE_WARN) $(HOST_CFLAGS) -c $< -o $@
+
+$(BUILD)/host/trainer/%.o: trainer/%.c Makefile | deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(HOST_CFLAGS) -c $< -o $@
+
+$(BUILD)/host/tests/%.o: tests/%.c Makefile $(BUILD)/suites.inc | deps-check
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(HOST_CFLAGS) -I$(BUILD) $$(pkg-config --cflags check) -c $< -o $@
+
+$(BUILD)/rlarm: $(MAIN_O) $(TRAINER_O) $(CORE_O)
+	$(CC) $(CFLAGS) $^ -o $@ -lm
+
+# The test runner calls <name>_suite() for every tests/check_<name>.c.
+$(BUILD)/suites.inc: $(TEST_SRC) Makefile
+	@mkdir -p $(dir $@)
+	@for f in $(TEST_SRC); do n=$${f#tests/check_}; echo "SUITE($${n%.c})"; done > $@.tmp && mv $@.tmp $@
+
+$(BUILD)/run_tests: $(TEST_O) $(TRAINER_O) $(CORE_O)
+	$(CC) $(CFLAGS) $^ -o $@ $$(pkg-config --libs check) -lm
+
+# ---- train: the quick start's main job --------------------------------------
+train: $(BUILD)/rlarm
+	./$(BUILD)/rlarm train --preset $(CASE) --seed $(SEED) --out $(OUT)
+	./$(BUILD)/rlarm eval --tables $(OUT)/tables.bin --out $(OUT) --summary
+
+# ---- check: every test ---------------------------------------------------------
+CHECK_EXTRA :=
+check-unit: $(BUILD)/run_tests $(BUILD)/rlarm
+	CK_FORK=no ./$(BUILD)/run_tests
+
+bench: $(BUILD)/rlarm
+	./$(BUILD)/rlarm bench
+
+clean:
+	rm -rf $(BUILD)
+
+# Parts with their own make fragments (firmware, tools, robustness).
+-include $(wildcard firmware/*.mk tools/*.mk tests/*.mk)
+
+check: deps-check check-unit $(CHECK_EXTRA)
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -1,0 +1,111 @@
+/* cmac.c - CMAC tile coding (see rlarm_cmac.h for the exact quantization and hash). */
+#include "rlarm_cmac.h"
+
+#include <math.h>
+
+int cmac_layout_init(cmac_layout_t *L, const float lo[RLARM_INPUTS],
+                     const float width[RLARM_INPUTS], const uint32_t q[RLARM_INPUTS],
+                     uint32_t size)
+{
+    uint64_t cells = 1;
+    cmac_layout_t t;
+    for (int i = 0; i < RLARM_INPUTS; i++) {
+        if (q[i] == 0 || q[i] > 65535u)
+            return CMAC_E_Q;
+        /* A width must be positive and finite, so the scale K/width is too. */
+        if (!(width[i] > 0.0f) || !isfinite(width[i]) || !isfinite(lo[i]) ||
+            !isfinite((float)RLARM_CMAC_K / width[i]))
+            return CMAC_E_WIDTH;
+        t.lo[i] = lo[i];
+        t.width[i] = width[i];
+        t.q[i] = q[i];
+        t.scale[i] = (float)RLARM_CMAC_K / width[i];
+        t.stride[i] = (uint32_t)(cells <= UINT32_MAX ? cells : 0);
+        cells *= q[i];
+        if (cells > (uint64_t)UINT32_MAX)
+            cells = (uint64_t)UINT32_MAX + 1u; /* saturate: it can only be hashed */
+    }
+    if (size == 0 || size > RLARM_CMAC_CAPACITY)
+        return CMAC_E_SIZE;
+    t.hashed = cells * RLARM_CMAC_K > size;
+    if (t.hashed && (size & (size - 1u)) != 0)
+        return CMAC_E_SIZE;
+    t.cells = (uint32_t)(cells <= UINT32_MAX ? cells : 0);
+    t.size = size;
+    *L = t;
+    return CMAC_OK;
+}
+
+uint32_t cmac_weights(const cmac_layout_t *L)
+{
+    return L->size * (uint32_t)RLARM_FUNCS;
+}
+
+/* Fine cell of x on input i, clamped to [0, K*q - 1]; the comparison form also
+ * sends NaN to 0, since every comparison with NaN is false. */
+static uint32_t fine_cell(const cmac_layout_t *L, int i, float x)
+{
+    const float u = (x - L->lo[i]) * L->scale[i];
+    const uint32_t top = L->q[i] * (uint32_t)RLARM_CMAC_K - 1u;
+    if (!(u >= 1.0f))
+        return 0;
+    if (u >= (float)top)
+        return top;
+    return (uint32_t)u;
+}
+
+/* murmur3's fmix32: every input bit affects every output bit. */
+static uint32_t fmix32(uint32_t h)
+{
+    h ^= h >> 16;
+    h *= 0x85ebca6bu;
+    h ^= h >> 13;
+    h *= 0xc2b2ae35u;
+    h ^= h >> 16;
+    return h;
+}
+
+uint32_t cmac_hash(uint32_t k, const uint32_t elem[RLARM_INPUTS])
+{
+    uint32_t h = 2166136261u;
+    h = (h ^ k) * 16777619u;
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        h = (h ^ elem[i]) * 16777619u;
+    return fmix32(h);
+}
+
+void cmac_tiles(const cmac_layout_t *L, const float x[RLARM_INPUTS],
+                uint32_t tiles[RLARM_CMAC_K])
+{
+    uint32_t fine[RLARM_INPUTS];
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        fine[i] = fine_cell(L, i, x[i]);
+    for (uint32_t k = 0; k < RLARM_CMAC_K; k++) {
+        uint32_t elem[RLARM_INPUTS];
+        uint32_t cell = 0;
+        for (int i = 0; i < RLARM_INPUTS; i++) {
+            uint32_t e = (fine[i] + k) / (uint32_t)RLARM_CMAC_K;
+            elem[i] = e < L->q[i] ? e : L->q[i] - 1u;
+            cell += elem[i] * L->stride[i];
+        }
+        tiles[k] = L->hashed ? (cmac_hash(k, elem) & (L->size - 1u)) : k * L->cells + cell;
+    }
+}
+
+void cmac_read(const float *w, const uint32_t tiles[RLARM_CMAC_K], float out[RLARM_FUNCS])
+{
+    for (int f = 0; f < RLARM_FUNCS; f++)
+        out[f] = 0.0f;
+    for (int k = 0; k < RLARM_CMAC_K; k++) {
+        const float *cell = w + (uint32_t)tiles[k] * (uint32_t)RLARM_FUNCS;
+        for (int f = 0; f < RLARM_FUNCS; f++)
+            out[f] += cell[f];
+    }
+}
+
+void cmac_add(float *w, const uint32_t tiles[RLARM_CMAC_K], uint32_t f, float delta)
+{
+    const float d = delta / (float)RLARM_CMAC_K;
+    for (int k = 0; k < RLARM_CMAC_K; k++)
+        w[tiles[k] * (uint32_t)RLARM_FUNCS + f] += d;
+}

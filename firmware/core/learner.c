@@ -1,0 +1,144 @@
+/* learner.c - TD(lambda) critic and Gaussian REINFORCE actor (see rlarm_learner.h). */
+#include "rlarm_learner.h"
+
+#include <math.h>
+#include "rlarm_cmac.h"
+
+void learner_default_params(learner_params_t *p)
+{
+    p->alpha = 0.1f;
+    p->beta = 0.1f;
+    p->lambda = 0.5f;
+    p->gamma = 0.95f;
+    p->sigma_init = 10.0f;
+    p->sigma_min = 1.0f;
+    p->sigma_max = 10.0f;
+    p->mu_max = 20.0f;
+    p->queue_len = 5u;
+}
+
+static int in_unit(float x)
+{
+    return x >= 0.0f && x <= 1.0f;
+}
+
+int learner_params_check(const learner_params_t *p)
+{
+    if (!in_unit(p->alpha) || !in_unit(p->beta))
+        return LEARNER_E_RATE;
+    if (!in_unit(p->lambda))
+        return LEARNER_E_LAMBDA;
+    if (!in_unit(p->gamma))
+        return LEARNER_E_GAMMA;
+    /* Written so that NaN fails; -inf..+inf (the literal paper) passes. */
+    if (!(p->sigma_init > 0.0f && isfinite(p->sigma_init) && p->sigma_min <= p->sigma_init &&
+          p->sigma_init <= p->sigma_max))
+        return LEARNER_E_SIGMA;
+    if (isfinite(p->sigma_min) && !(p->sigma_min > 0.0f))
+        return LEARNER_E_SIGMA;
+    if (!(p->mu_max > 0.0f))
+        return LEARNER_E_MU;
+    if (p->queue_len < 1u || p->queue_len > RLARM_QUEUE_MAX)
+        return LEARNER_E_QUEUE;
+    return LEARNER_OK;
+}
+
+int learner_init(learner_t *l, const learner_params_t *p, float *w, uint32_t size, int init)
+{
+    const int rc = learner_params_check(p);
+    if (rc != LEARNER_OK)
+        return rc;
+    const float k = (float)RLARM_CMAC_K;
+    l->p = *p;
+    l->w = w;
+    l->size = size;
+    l->mu_lo = -p->mu_max / k;
+    l->mu_hi = p->mu_max / k;
+    l->sigma_lo = p->sigma_min / k;
+    l->sigma_hi = p->sigma_max / k;
+    float d = 1.0f;
+    for (uint32_t j = 0; j < RLARM_QUEUE_MAX; j++) {
+        l->decay[j] = d;
+        d *= p->lambda;
+    }
+    if (init) {
+        for (uint32_t c = 0; c < size; c++) {
+            float *cell = w + c * (uint32_t)RLARM_FUNCS;
+            for (int f = 0; f < RLARM_FUNCS; f++)
+                cell[f] = f >= RLARM_F_SIGMA(0) ? p->sigma_init / k : 0.0f;
+        }
+    }
+    learner_reset(l);
+    return LEARNER_OK;
+}
+
+void learner_reset(learner_t *l)
+{
+    l->head = 0u;
+    l->count = 0u;
+}
+
+void learner_eligibility(const float out[RLARM_FUNCS], const float tau[RLARM_JOINTS],
+                         float e[2 * RLARM_JOINTS])
+{
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        const float mu = out[RLARM_F_MU(j)];
+        const float sigma = out[RLARM_F_SIGMA(j)];
+        const float d = tau[j] - mu;
+        const float s2 = sigma * sigma;
+        e[j] = d / s2;                                  /* d ln g / d mu    (eq. 9) */
+        e[RLARM_JOINTS + j] = (d * d - s2) / (s2 * sigma); /* d ln g / d sigma */
+    }
+}
+
+void learner_act(const float out[RLARM_FUNCS], prng_t *g, float tau[RLARM_JOINTS],
+                 float e[2 * RLARM_JOINTS])
+{
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        tau[j] = out[RLARM_F_MU(j)] + out[RLARM_F_SIGMA(j)] * prng_gauss(g);
+    learner_eligibility(out, tau, e);
+}
+
+float learner_td_error(const learner_t *l, float r, float v, float v_next, int terminal)
+{
+    return r + (terminal ? 0.0f : l->p.gamma * v_next) - v;
+}
+
+static float clampf(float x, float lo, float hi)
+{
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+
+/* Eqs. 6 and 10 for one queued visit with trace factor d = lambda^j. */
+static void update_visit(learner_t *l, const learner_visit_t *v, float eps, float d)
+{
+    const float inv_k = 1.0f / (float)RLARM_CMAC_K;
+    const float dv = l->p.alpha * eps * d * inv_k;
+    const float da = l->p.beta * eps * d * inv_k;
+    for (int k = 0; k < RLARM_CMAC_K; k++) {
+        float *cell = l->w + v->tiles[k] * (uint32_t)RLARM_FUNCS;
+        cell[RLARM_F_V] += dv;
+        for (int j = 0; j < RLARM_JOINTS; j++) {
+            float *mu = &cell[RLARM_F_MU(j)];
+            float *sigma = &cell[RLARM_F_SIGMA(j)];
+            *mu = clampf(*mu + da * v->e[j], l->mu_lo, l->mu_hi);
+            *sigma = clampf(*sigma + da * v->e[RLARM_JOINTS + j], l->sigma_lo, l->sigma_hi);
+        }
+    }
+}
+
+void learner_update(learner_t *l, const uint32_t tiles[RLARM_CMAC_K],
+                    const float e[2 * RLARM_JOINTS], float eps)
+{
+    const uint32_t n = l->p.queue_len;
+    l->head = (l->head + 1u) % n;
+    learner_visit_t *v = &l->queue[l->head];
+    for (int k = 0; k < RLARM_CMAC_K; k++)
+        v->tiles[k] = tiles[k] < l->size ? tiles[k] : l->size - 1u;
+    for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+        v->e[i] = e[i];
+    if (l->count < n)
+        l->count++;
+    for (uint32_t j = 0; j < l->count; j++)
+        update_visit(l, &l->queue[(l->head + n - j) % n], eps, l->decay[j]);
+}

@@ -1,0 +1,199 @@
+"""rlarm_io - readers for the trainer's text outputs (numpy and the stdlib only).
+
+Every reader checks the header and the type of every field and raises
+FormatError("FILE:LINE: ...") naming the column, so a changed format fails loudly.
+
+    read_log(path)       OUT/log.csv, one row per training cycle
+    read_eval(path)      OUT/eval.csv, one row per evaluation start
+    read_trace(path)     OUT/trace_<start>.csv, one row per control step
+    read_cspace(path)    the CSV of `rlarm cspace` (i1,i2,theta1,theta2,label)
+    read_tablesize(path) runs/tablesize/tablesize.csv (firmware table-size study)
+
+Numeric columns come back as numpy arrays (int64 or float64), text columns as
+numpy arrays of str, all in a dict keyed by column name.
+"""
+
+import csv
+import os
+
+import numpy as np
+
+LOG_COLUMNS = ("cycle", "successes", "collisions", "timeouts", "steps", "mean_return",
+               "obstacle_hits", "limit_hits", "speed_penalties", "arrival_speed", "wall_s")
+EVAL_COLUMNS = ("start", "theta1", "theta2", "label", "outcome", "steps", "arrival_speed")
+TRACE_COLUMNS = ("step", "t", "theta1", "theta1dot", "theta2", "theta2dot", "tau1", "tau2",
+                 "V", "elbow_x", "elbow_y", "tip_x", "tip_y", "event")
+CSPACE_COLUMNS = ("i1", "i2", "theta1", "theta2", "label")
+TABLESIZE_COLUMNS = ("size_cells", "flash_bytes", "format", "successes", "collisions",
+                     "timeouts", "starts")
+
+EVAL_LABELS = ("reachable", "trapped")
+OUTCOMES = ("success", "collision", "timeout")
+EVENTS = ("none",) + OUTCOMES
+CSPACE_BLOCKED, CSPACE_TRAPPED, CSPACE_REACHABLE = 0, 1, 2
+
+# Column types: 'i' integer, 'f' float, 'f?' float or empty (NaN), 's' text.
+_LOG_TYPES = dict(cycle="i", successes="i", collisions="i", timeouts="i", steps="i",
+                  mean_return="f", obstacle_hits="i", limit_hits="i", speed_penalties="i",
+                  arrival_speed="f?", wall_s="f")
+_EVAL_TYPES = dict(start="s", theta1="f", theta2="f", label="s", outcome="s", steps="i",
+                   arrival_speed="f?")
+_TRACE_TYPES = dict(step="i", t="f", theta1="f", theta1dot="f", theta2="f", theta2dot="f",
+                    tau1="f", tau2="f", V="f", elbow_x="f", elbow_y="f", tip_x="f",
+                    tip_y="f", event="s")
+_CSPACE_TYPES = dict(i1="i", i2="i", theta1="f", theta2="f", label="i")
+_TABLESIZE_TYPES = dict(size_cells="i", flash_bytes="i", format="s", successes="i",
+                        collisions="i", timeouts="i", starts="i")
+
+
+class FormatError(ValueError):
+    """A trainer output that does not have the documented format."""
+
+
+def _convert(text, kind, where, col):
+    text = text.strip()
+    if kind == "s":
+        return text
+    if kind == "f?" and text == "":
+        return float("nan")
+    try:
+        if kind == "i":
+            return int(text)
+        return float(text)
+    except ValueError:
+        want = "an integer" if kind == "i" else "a number"
+        raise FormatError("%s: column %s: %r is not %s" % (where, col, text, want)) from None
+
+
+def read_csv(path, columns, types, exact=True, lines=None):
+    """Read a CSV file whose header holds `columns` (exactly, in order, when exact;
+    otherwise as a subset in any order). `lines` replaces the file's text (an
+    iterable of lines), for output captured from a program. Returns a dict of
+    numpy arrays, one per column."""
+    name = os.fspath(path)
+    if lines is None:
+        try:
+            fh = open(name, newline="")
+        except OSError as e:
+            raise FormatError("%s: cannot open: %s" % (name, e.strerror)) from None
+        with fh:
+            rows = list(csv.reader(fh))
+    else:
+        rows = list(csv.reader(lines))
+    if not rows:
+        raise FormatError("%s: empty file (expected the header %s)" % (name, ",".join(columns)))
+    header = [h.strip() for h in rows[0]]
+    if exact and tuple(header) != tuple(columns):
+        raise FormatError("%s:1: header is %s, expected exactly %s"
+                          % (name, ",".join(header), ",".join(columns)))
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise FormatError("%s:1: header lacks column(s) %s" % (name, ",".join(missing)))
+    index = {c: header.index(c) for c in columns}
+    data = {c: [] for c in columns}
+    for n, row in enumerate(rows[1:], start=2):
+        if not row or (len(row) == 1 and not row[0].strip()):
+            continue
+        if len(row) != len(header):
+            raise FormatError("%s:%d: %d fields, the header has %d"
+                              % (name, n, len(row), len(header)))
+        where = "%s:%d" % (name, n)
+        for c in columns:
+            data[c].append(_convert(row[index[c]], types[c], where, c))
+    out = {}
+    for c in columns:
+        kind = types[c]
+        if kind == "i":
+            out[c] = np.array(data[c], dtype=np.int64)
+        elif kind == "s":
+            out[c] = np.array(data[c], dtype=str)
+        else:
+            out[c] = np.array(data[c], dtype=np.float64)
+    return out
+
+
+def _check_values(name, d, col, allowed):
+    bad = sorted(set(d[col].tolist()) - set(allowed))
+    if bad:
+        raise FormatError("%s: column %s has %s; allowed: %s"
+                          % (name, col, ",".join(bad), ",".join(allowed)))
+
+
+def read_log(path):
+    """The cycle log. Checks that cycles run 1, 2, 3, ... and that collisions =
+    obstacle_hits + limit_hits, as the trainer documents."""
+    d = read_csv(path, LOG_COLUMNS, _LOG_TYPES)
+    name = os.fspath(path)
+    n = len(d["cycle"])
+    if n == 0:
+        raise FormatError("%s: no cycles" % name)
+    if not np.array_equal(d["cycle"], np.arange(1, n + 1)):
+        k = int(np.argmax(d["cycle"] != np.arange(1, n + 1)))
+        raise FormatError("%s:%d: cycle %d, expected %d (cycles are 1, 2, 3, ...)"
+                          % (name, k + 2, d["cycle"][k], k + 1))
+    bad = np.nonzero(d["collisions"] != d["obstacle_hits"] + d["limit_hits"])[0]
+    if bad.size:
+        raise FormatError("%s:%d: collisions != obstacle_hits + limit_hits" % (name, bad[0] + 2))
+    return d
+
+
+def read_eval(path):
+    """The evaluation: one row per start."""
+    d = read_csv(path, EVAL_COLUMNS, _EVAL_TYPES)
+    name = os.fspath(path)
+    _check_values(name, d, "label", EVAL_LABELS)
+    _check_values(name, d, "outcome", OUTCOMES)
+    return d
+
+
+def read_trace(path):
+    """One traced motion: row k is the state after k control steps."""
+    d = read_csv(path, TRACE_COLUMNS, _TRACE_TYPES)
+    name = os.fspath(path)
+    n = len(d["step"])
+    if n == 0:
+        raise FormatError("%s: no rows" % name)
+    if not np.array_equal(d["step"], np.arange(n)):
+        raise FormatError("%s: steps are not 0, 1, 2, ..." % name)
+    _check_values(name, d, "event", EVENTS)
+    return d
+
+
+def trace_outcome(trace):
+    """The event of a trace's last row: none, success, collision or timeout."""
+    return str(trace["event"][-1])
+
+
+def read_cspace(path, lines=None):
+    """The configuration-space grid; labels 0 blocked, 1 trapped, 2 reachable."""
+    d = read_csv(path, CSPACE_COLUMNS, _CSPACE_TYPES, lines=lines)
+    bad = ~np.isin(d["label"], (CSPACE_BLOCKED, CSPACE_TRAPPED, CSPACE_REACHABLE))
+    if bad.any():
+        raise FormatError("%s: label %d is not 0, 1 or 2"
+                          % (os.fspath(path), d["label"][np.argmax(bad)]))
+    return d
+
+
+def cspace_grid(d):
+    """The cspace rows as (theta1 centres, theta2 centres, label[i1, i2])."""
+    n1 = int(d["i1"].max()) + 1
+    n2 = int(d["i2"].max()) + 1
+    if len(d["i1"]) != n1 * n2:
+        raise FormatError("cspace: %d rows, expected %d x %d" % (len(d["i1"]), n1, n2))
+    lab = np.full((n1, n2), -1, dtype=np.int64)
+    lab[d["i1"], d["i2"]] = d["label"]
+    if (lab < 0).any():
+        raise FormatError("cspace: some grid cells are missing")
+    t1 = np.zeros(n1)
+    t2 = np.zeros(n2)
+    t1[d["i1"]] = d["theta1"]
+    t2[d["i2"]] = d["theta2"]
+    return t1, t2, lab
+
+
+def read_tablesize(path):
+    """The firmware table-size study."""
+    d = read_csv(path, TABLESIZE_COLUMNS, _TABLESIZE_TYPES, exact=False)
+    if (d["starts"] <= 0).any():
+        raise FormatError("%s: starts must be > 0" % os.fspath(path))
+    return d

@@ -1,0 +1,369 @@
+/*
+ * arm.c - dynamics, RK4, kinematics and the per-step event checks of the
+ * two-link arm (see arm.h and PAPER-NOTES for the frame and both models).
+ *
+ * arm_step is the training hot path (tens of millions of calls): every RK4
+ * derivative evaluation takes sin/cos of theta1 and theta2 once (gcc merges each
+ * pair into one sincos) and gets sin(theta1 - theta2) by the addition formula;
+ * the trig of a substep's end state is shared by its collision check and by the
+ * first stage of the next substep.
+ */
+#include "arm.h"
+
+#include <math.h>
+
+/* Appendix A.2, exactly as printed. */
+static const double M11 = ARM_M1 * ARM_L1 * ARM_L1 / 6.0 + 0.5 * ARM_M2 * ARM_L1 * ARM_L1 +
+                          0.5 * ARM_M3 * ARM_L1 * ARM_L1 + 0.5 * ARM_M4 * ARM_L1 * ARM_L1;
+static const double M12 = 0.5 * (0.5 * ARM_M2 * ARM_L1 * ARM_L2 + ARM_M3 * ARM_L1 * ARM_L2 -
+                                 ARM_M4 * ARM_L1 * ARM_L3);
+static const double M22 = ARM_M2 * ARM_L2 * ARM_L2 / 6.0 + 0.5 * ARM_M3 * ARM_L2 * ARM_L2 +
+                          0.5 * ARM_M4 * ARM_L3 * ARM_L3;
+static const double N1 = ARM_L1 * ARM_G * (0.5 * ARM_M1 + ARM_M2 + ARM_M3 + ARM_M4);
+static const double N2 = ARM_L2 * ARM_G * (0.5 * ARM_M2 + ARM_M3) - ARM_M4 * ARM_L3 * ARM_G;
+
+/* sin/cos of both joint angles: everything the dynamics and kinematics need. */
+typedef struct {
+    double s1, c1, s2, c2;
+} arm_trig_t;
+
+static void trig_of(const double th[2], arm_trig_t *t)
+{
+    t->s1 = sin(th[0]);
+    t->c1 = cos(th[0]);
+    t->s2 = sin(th[1]);
+    t->c2 = cos(th[1]);
+}
+
+/* sin(theta1 - theta2) by the addition formula: no third sin call. */
+static double sin12(const arm_trig_t *t)
+{
+    return t->s1 * t->c2 - t->c1 * t->s2;
+}
+
+/* Eqs. 16-17 with the gravity terms' sign fixed (PAPER-NOTES): 2 M thdd = (A, B),
+ * M = [m11, m12 c2; m12 c2, m22]. One division: eq. 17's denominator is eq. 16's
+ * negated. */
+static void accel_paper(const arm_trig_t *t, const double thd[2], const double tau[2],
+                        double acc[2])
+{
+    double s12 = sin12(t);
+    double mc = M12 * t->c2;
+    double a = tau[0] - N1 * t->s1 - N2 * s12 + 2.0 * M12 * thd[1] * thd[1] * t->s2;
+    double b = tau[1] + N2 * s12;
+    double inv = 0.5 / (M11 * M22 - mc * mc);
+    acc[0] = (M22 * a - mc * b) * inv;
+    acc[1] = (M11 * b - mc * a) * inv;
+}
+
+/* The rigid arm of PAPER-NOTES: D thdd + h(th, thd) + g(th) = tau, solved by Cramer. */
+static void accel_rigid(const arm_trig_t *t, const double thd[2], const double tau[2],
+                        double acc[2])
+{
+    double s12 = sin12(t);
+    double mc = M12 * t->c2;
+    double ms = M12 * t->s2;
+    double d11 = 2.0 * (M11 + 2.0 * mc + M22);
+    double d12 = -2.0 * (mc + M22);
+    double d22 = 2.0 * M22;
+    double r1 = tau[0] + 4.0 * ms * thd[0] * thd[1] - 2.0 * ms * thd[1] * thd[1] - N1 * t->s1 -
+                N2 * s12;
+    double r2 = tau[1] - 2.0 * ms * thd[0] * thd[0] + N2 * s12;
+    double inv = 1.0 / (d11 * d22 - d12 * d12);
+    acc[0] = (d22 * r1 - d12 * r2) * inv;
+    acc[1] = (d11 * r2 - d12 * r1) * inv;
+}
+
+static void accel_trig(arm_model_t model, const arm_trig_t *t, const double thd[2],
+                       const double tau[2], double acc[2])
+{
+    if (model == ARM_MODEL_RIGID)
+        accel_rigid(t, thd, tau, acc);
+    else
+        accel_paper(t, thd, tau, acc);
+}
+
+void arm_accel(arm_model_t model, const arm_state_t *s, const double tau[2], double acc[2])
+{
+    arm_trig_t t;
+    trig_of(s->th, &t);
+    accel_trig(model, &t, s->thd, tau, acc);
+}
+
+double arm_energy(arm_model_t model, const arm_state_t *s)
+{
+    double c2 = cos(s->th[1]);
+    double v = -N1 * cos(s->th[0]) - N2 * cos(s->th[0] - s->th[1]); /* A.2's V */
+    double a = s->thd[0];
+    /* paper: thd^T M thd (eq. 13) with th2dot; rigid: the same form in phidot. */
+    double b = model == ARM_MODEL_RIGID ? s->thd[0] - s->thd[1] : s->thd[1];
+    return M11 * a * a + 2.0 * M12 * c2 * a * b + M22 * b * b + v;
+}
+
+/* One RK4 step from *st, whose trig is *t0; leaves the end state's trig in *t1. */
+static void rk4_trig(arm_model_t model, arm_state_t *st, const double tau[2], double h,
+                     const arm_trig_t *t0, arm_trig_t *t1)
+{
+    double k1[2], k2[2], k3[2], k4[2], th[2], thd[2];
+    double hh = 0.5 * h;
+    arm_trig_t t;
+
+    accel_trig(model, t0, st->thd, tau, k1);
+    for (int j = 0; j < 2; j++) {
+        th[j] = st->th[j] + hh * st->thd[j];
+        thd[j] = st->thd[j] + hh * k1[j];
+    }
+    double v2[2] = {thd[0], thd[1]};
+    trig_of(th, &t);
+    accel_trig(model, &t, v2, tau, k2);
+    for (int j = 0; j < 2; j++) {
+        th[j] = st->th[j] + hh * v2[j];
+        thd[j] = st->thd[j] + hh * k2[j];
+    }
+    double v3[2] = {thd[0], thd[1]};
+    trig_of(th, &t);
+    accel_trig(model, &t, v3, tau, k3);
+    for (int j = 0; j < 2; j++) {
+        th[j] = st->th[j] + h * v3[j];
+        thd[j] = st->thd[j] + h * k3[j];
+    }
+    double v4[2] = {thd[0], thd[1]};
+    trig_of(th, &t);
+    accel_trig(model, &t, v4, tau, k4);
+    for (int j = 0; j < 2; j++) {
+        st->th[j] += h / 6.0 * (st->thd[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]);
+        st->thd[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+    }
+    trig_of(st->th, t1);
+}
+
+void arm_rk4(arm_model_t model, arm_state_t *s, const double tau[2], double h)
+{
+    arm_trig_t t0, t1;
+    trig_of(s->th, &t0);
+    rk4_trig(model, s, tau, h, &t0, &t1);
+}
+
+/* Elbow and tip from the trig of the joint angles (phi = th1 - th2). */
+static void fk_trig(const arm_trig_t *t, double elbow[2], double tip[2])
+{
+    double sphi = t->s1 * t->c2 - t->c1 * t->s2;
+    double cphi = t->c1 * t->c2 + t->s1 * t->s2;
+    elbow[0] = ARM_L1 * t->s1;
+    elbow[1] = -ARM_L1 * t->c1;
+    tip[0] = elbow[0] + ARM_L2 * sphi;
+    tip[1] = elbow[1] - ARM_L2 * cphi;
+}
+
+void arm_fk(const double th[2], double elbow[2], double tip[2])
+{
+    arm_trig_t t;
+    trig_of(th, &t);
+    fk_trig(&t, elbow, tip);
+}
+
+int arm_ik(const scenario_t *s, const double p[2], double sol[2][2])
+{
+    static const double two_pi = 6.28318530717958647692;
+    double r2 = p[0] * p[0] + p[1] * p[1];
+    /* |tip|^2 = l1^2 + l2^2 + 2 l1 l2 cos th2 (law of cosines, phi = th1 - th2). */
+    double c2 = (r2 - ARM_L1 * ARM_L1 - ARM_L2 * ARM_L2) / (2.0 * ARM_L1 * ARM_L2);
+    if (!(c2 >= -1.0 && c2 <= 1.0))
+        return -1;
+    double psi = atan2(p[0], -p[1]); /* the tip's angle from the downward vertical */
+    int inside = 0;
+    for (int k = 0; k < 2; k++) {
+        double th2 = k == 0 ? -acos(c2) : acos(c2);
+        /* seen from link 1, the tip lies atan2(l2 sin th2, l1 + l2 cos th2) clockwise */
+        double th1 = psi + atan2(ARM_L2 * sin(th2), ARM_L1 + ARM_L2 * c2);
+        /* the 2 pi window starting at the lower limit holds the whole joint range */
+        th1 -= two_pi * floor((th1 - s->th_min[0]) / two_pi);
+        sol[k][0] = th1;
+        sol[k][1] = th2;
+        inside += th1 > s->th_min[0] && th1 < s->th_max[0] && th2 > s->th_min[1] &&
+                  th2 < s->th_max[1];
+    }
+    return inside;
+}
+
+/* Liang-Barsky: the part of the segment with p t <= q, t in [t0, t1]; 0 if empty. */
+static int lb_clip(double p, double q, double *t0, double *t1)
+{
+    if (p == 0.0)
+        return q >= 0.0;
+    double r = q / p;
+    if (p < 0.0) {
+        if (r > *t1)
+            return 0;
+        if (r > *t0)
+            *t0 = r;
+    } else {
+        if (r < *t0)
+            return 0;
+        if (r < *t1)
+            *t1 = r;
+    }
+    return 1;
+}
+
+/* 1 when some point of segment a-b lies inside or on the closed rectangle r. */
+static int seg_hits_rect(const double a[2], const double b[2], const scn_rect_t *r)
+{
+    /* bounding-box rejection first: it settles almost every test */
+    if ((a[0] < r->x0 && b[0] < r->x0) || (a[0] > r->x1 && b[0] > r->x1) ||
+        (a[1] < r->y0 && b[1] < r->y0) || (a[1] > r->y1 && b[1] > r->y1))
+        return 0;
+    double dx = b[0] - a[0], dy = b[1] - a[1];
+    double t0 = 0.0, t1 = 1.0;
+    return lb_clip(-dx, a[0] - r->x0, &t0, &t1) && lb_clip(dx, r->x1 - a[0], &t0, &t1) &&
+           lb_clip(-dy, a[1] - r->y0, &t0, &t1) && lb_clip(dy, r->y1 - a[1], &t0, &t1);
+}
+
+/* Limits first (joint 0, then 1), then obstacles (link 0 against all, then link 1).
+ * Written as !(inside) so that a NaN angle counts as a limit. */
+static rl_event_kind_t collides_trig(const scenario_t *s, const double th[2],
+                                     const arm_trig_t *t, int *joint)
+{
+    static const double shoulder[2] = {0.0, 0.0};
+    for (int j = 0; j < 2; j++) {
+        if (!(th[j] > s->th_min[j] && th[j] < s->th_max[j])) {
+            *joint = j;
+            return RL_EV_LIMIT;
+        }
+    }
+    double elbow[2], tip[2];
+    fk_trig(t, elbow, tip);
+    for (int k = 0; k < s->n_obstacles; k++) {
+        if (seg_hits_rect(shoulder, elbow, &s->obs[k])) {
+            *joint = 0;
+            return RL_EV_OBSTACLE;
+        }
+    }
+    for (int k = 0; k < s->n_obstacles; k++) {
+        if (seg_hits_rect(elbow, tip, &s->obs[k])) {
+            *joint = 1;
+            return RL_EV_OBSTACLE;
+        }
+    }
+    return RL_EV_NONE;
+}
+
+int arm_collides(const scenario_t *s, const double th[2], rl_event_t *ev)
+{
+    arm_trig_t t;
+    int joint = 0;
+    trig_of(th, &t);
+    ev->kind = collides_trig(s, th, &t, &joint);
+    ev->joint = joint;
+    return ev->kind != RL_EV_NONE;
+}
+
+static int at_dest_trig(const scenario_t *s, const arm_trig_t *t)
+{
+    double elbow[2], tip[2];
+    fk_trig(t, elbow, tip);
+    double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1];
+    return dx * dx + dy * dy < s->tol * s->tol;
+}
+
+int arm_at_dest(const scenario_t *s, const double th[2])
+{
+    arm_trig_t t;
+    trig_of(th, &t);
+    return at_dest_trig(s, &t);
+}
+
+/* The event at one checked configuration: a collision beats success there. */
+static rl_event_kind_t event_at(const scenario_t *s, const arm_state_t *x, const arm_trig_t *t,
+                                int *joint)
+{
+    rl_event_kind_t k = collides_trig(s, x->th, t, joint);
+    if (k == RL_EV_NONE && at_dest_trig(s, t))
+        k = RL_EV_SUCCESS;
+    return k;
+}
+
+/* Ends the step on event kind found at x; last is the last event-free configuration. */
+static void finish(arm_state_t *st, const arm_state_t *x, const arm_state_t *last,
+                   rl_event_kind_t kind, int joint, rl_event_t *ev)
+{
+    *st = kind == RL_EV_SUCCESS ? *x : *last;
+    ev->kind = kind;
+    ev->joint = kind == RL_EV_SUCCESS ? 0 : joint;
+    ev->thd[0] = (float)st->thd[0];
+    ev->thd[1] = (float)st->thd[1];
+}
+
+/* Checks needed between prev and cur so that no link point moves more than
+ * check_step between two checks: the elbow moves at most l1 |dth1|, the tip at most
+ * l1 |dth1| + l2 |dphi| (which bounds every point of both links). */
+static int n_checks(const scenario_t *s, const arm_state_t *prev, const arm_state_t *cur)
+{
+    double d1 = cur->th[0] - prev->th[0];
+    double dphi = d1 - (cur->th[1] - prev->th[1]);
+    double bound = ARM_L1 * fabs(d1) + ARM_L2 * fabs(dphi);
+    if (bound <= s->check_step)
+        return 1;
+    if (!(bound < 1e5 * s->check_step))
+        return 1; /* NaN or a blown-up state: the limit check at cur catches it */
+    return (int)ceil(bound / s->check_step);
+}
+
+/* Checks the substep prev -> cur (cur's trig in *tc) at n evenly spaced points,
+ * configurations and rates interpolated linearly, in time order. 1 when an event
+ * ended the step (then *st and *ev are set), else 0. */
+static int check_substep(const scenario_t *s, const arm_state_t *prev, const arm_state_t *cur,
+                         const arm_trig_t *tc, arm_state_t *st, rl_event_t *ev)
+{
+    int n = n_checks(s, prev, cur);
+    arm_state_t last = *prev, x;
+    int joint = 0;
+    for (int i = 1; i < n; i++) {
+        double f = (double)i / (double)n;
+        arm_trig_t t;
+        for (int j = 0; j < 2; j++) {
+            x.th[j] = prev->th[j] + f * (cur->th[j] - prev->th[j]);
+            x.thd[j] = prev->thd[j] + f * (cur->thd[j] - prev->thd[j]);
+        }
+        trig_of(x.th, &t);
+        rl_event_kind_t k = event_at(s, &x, &t, &joint);
+        if (k != RL_EV_NONE) {
+            finish(st, &x, &last, k, joint, ev);
+            return 1;
+        }
+        last = x;
+    }
+    rl_event_kind_t k = event_at(s, cur, tc, &joint);
+    if (k != RL_EV_NONE) {
+        finish(st, cur, &last, k, joint, ev);
+        return 1;
+    }
+    return 0;
+}
+
+/* The start configuration is not checked: it is the end of a checked step, or a
+ * start drawn collision-free. */
+void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int free_arm,
+              rl_event_t *ev)
+{
+    double ts[2];
+    for (int j = 0; j < 2; j++) /* PAPER-NOTES: the arm gets the saturated torque */
+        ts[j] = tau[j] > s->torque_max ? s->torque_max
+                                        : (tau[j] < -s->torque_max ? -s->torque_max : tau[j]);
+    int n_sub = (int)(s->dt / s->substep + 0.5); /* a whole number (scn_validate) */
+    arm_trig_t t0, t1;
+    arm_state_t cur = *st;
+    trig_of(cur.th, &t0);
+    for (int k = 0; k < n_sub; k++) {
+        arm_state_t prev = cur;
+        rk4_trig(s->model, &cur, ts, s->substep, &t0, &t1);
+        if (!free_arm && check_substep(s, &prev, &cur, &t1, st, ev))
+            return;
+        t0 = t1;
+    }
+    *st = cur;
+    ev->kind = RL_EV_NONE;
+    ev->joint = 0;
+    ev->thd[0] = (float)cur.thd[0];
+    ev->thd[1] = (float)cur.thd[1];
+}

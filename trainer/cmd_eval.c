@@ -1,0 +1,253 @@
+/* cmd_eval.c - `rlarm eval`: the greedy policy from the fixed start set, and the
+ * summary beside the paper's figures. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "eval.h"
+#include "tables.h"
+
+#define CMD "eval"
+
+static void usage(void)
+{
+    puts("usage: rlarm eval [--tables FILE] [--out DIR] [--random N] [--seed N]\n"
+         "                  [--trace NAME,NAME...|all] [--scenario FILE] [--summary]\n"
+         "Runs the greedy policy (mu, no sampling) of FILE (default runs/last/tables.bin)\n"
+         "from the fixed start set (and N random starts) and prints the rates. With --out,\n"
+         "writes DIR/eval.csv, DIR/trace_<start>.csv (motion1 and motion2 unless --trace\n"
+         "says otherwise) and DIR/summary.txt. --summary adds the training log's figures\n"
+         "(DIR/log.csv) beside the paper's.");
+}
+
+static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
+static eval_start_t starts[EVAL_MAX_STARTS];
+static eval_result_t results[EVAL_MAX_STARTS];
+
+/* Is name in the comma-separated list (or the list "all")? */
+static int listed(const char *list, const char *name)
+{
+    if (!list)
+        return 0;
+    if (!strcmp(list, "all"))
+        return 1;
+    const size_t n = strlen(name);
+    for (const char *p = list; *p;) {
+        const char *c = strchr(p, ',');
+        const size_t len = c ? (size_t)(c - p) : strlen(p);
+        if (len == n && !strncmp(p, name, n))
+            return 1;
+        p += len + (c != NULL);
+    }
+    return 0;
+}
+
+/* Counts over the starts with a given label (or all). */
+typedef struct {
+    int n, success, collision, timeout;
+    double steps, speed; /* sums over successes */
+} tally_t;
+
+static void tally(const eval_start_t *st, const eval_result_t *res, int n, int only_reachable,
+                  tally_t *t)
+{
+    memset(t, 0, sizeof *t);
+    for (int i = 0; i < n; i++) {
+        if (only_reachable && st[i].label != CS_REACHABLE)
+            continue;
+        t->n++;
+        if (res[i].outcome == RL_EV_SUCCESS) {
+            t->success++;
+            t->steps += res[i].steps;
+            t->speed += res[i].arrival_speed;
+        } else if (res[i].outcome == RL_EV_NONE) {
+            t->timeout++;
+        } else {
+            t->collision++;
+        }
+    }
+}
+
+static void print_tally(FILE *f, const char *what, const tally_t *t)
+{
+    const double n = t->n ? t->n : 1;
+    fprintf(f, "%-16s %5d starts  success %6.2f%%  collision %6.2f%%  timeout %6.2f%%", what,
+            t->n, 100.0 * t->success / n, 100.0 * t->collision / n, 100.0 * t->timeout / n);
+    if (t->success)
+        fprintf(f, "  mean steps %.1f  arrival speed %.2f rad/s", t->steps / t->success,
+                t->speed / t->success);
+    fputc('\n', f);
+}
+
+/* Training figures of DIR/log.csv beside the paper's (PAPER-NOTES). The plateau is
+ * the mean over the last quarter of the cycles; it is "reached" at the first cycle
+ * whose 5-cycle trailing mean of successes is within 5% of it. */
+static void print_log_summary(FILE *f, const char *dir, const char *preset)
+{
+    char path[1100], line[512];
+    snprintf(path, sizeof path, "%s/log.csv", dir);
+    FILE *in = fopen(path, "r");
+    if (!in)
+        return;
+    static double succ[100001], coll[100001], steps[100001];
+    int n = 0;
+    if (fgets(line, sizeof line, in)) {
+        while (n < 100000 && fgets(line, sizeof line, in)) {
+            unsigned c, s, k, to;
+            unsigned long long st;
+            if (sscanf(line, "%u,%u,%u,%u,%llu", &c, &s, &k, &to, &st) != 5)
+                break;
+            succ[n] = s;
+            coll[n] = k;
+            steps[n] = (double)st;
+            n++;
+        }
+    }
+    fclose(in);
+    if (n == 0)
+        return;
+    const int from = n - (n + 3) / 4;
+    double ps = 0, pc = 0;
+    for (int i = from; i < n; i++) {
+        ps += succ[i];
+        pc += coll[i];
+    }
+    ps /= n - from;
+    pc /= n - from;
+    int reached = n, best = 0;
+    for (int i = 0; i < n; i++) {
+        if (succ[i] > succ[best])
+            best = i;
+        double m = 0;
+        const int lo = i >= 4 ? i - 4 : 0;
+        for (int j = lo; j <= i; j++)
+            m += succ[j];
+        if (reached == n && m / (i - lo + 1) >= 0.95 * ps)
+            reached = i + 1;
+    }
+    const int c200 = n >= 200 ? 199 : n - 1;
+    const int is1 = !strcmp(preset, "case1");
+    fprintf(f, "\ntraining (%d cycles of 5000 trials)     ours                  paper (%s)\n", n,
+            is1 ? "Case 1" : "Case 2");
+    fprintf(f, "plateau successes / collisions    %7.0f / %-7.0f        %s\n", ps, pc,
+            is1 ? "~3000 / ~1600" : "~4100 / ~700");
+    fprintf(f, "plateau reached after             %7d cycles             ~60 cycles\n",
+            reached);
+    fprintf(f, "best cycle: successes, collisions %4d: %.0f, %-8.0f      %s\n", best + 1,
+            succ[best], coll[best], is1 ? "114: 3461, 1473" : "113: 4394, 369");
+    fprintf(f, "steps per trial at cycle %-4d     %7.1f                   %s\n", c200 + 1,
+            steps[c200] / 5000.0, is1 ? "~20" : "~23");
+}
+
+static int write_eval_csv(const char *dir, const eval_start_t *st, const eval_result_t *res,
+                          int n)
+{
+    char path[1100];
+    snprintf(path, sizeof path, "%s/eval.csv", dir);
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return cli_error(CMD, "%s: cannot write: %s", path, strerror(errno)), -1;
+    fputs("start,theta1,theta2,label,outcome,steps,arrival_speed\n", f);
+    for (int i = 0; i < n; i++) {
+        fprintf(f, "%s,%.6f,%.6f,%s,%s,%d,", st[i].name, st[i].th[0], st[i].th[1],
+                st[i].label == CS_REACHABLE ? "reachable" : "trapped",
+                eval_outcome_name(res[i].outcome), res[i].steps);
+        if (res[i].outcome == RL_EV_SUCCESS)
+            fprintf(f, "%.4f", res[i].arrival_speed);
+        fputc('\n', f);
+    }
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+int cmd_eval(int argc, char **argv)
+{
+    const char *tables = "runs/last/tables.bin", *out = NULL, *trace = NULL, *scn_path = NULL;
+    long n_random = 0, seed = 1;
+    int summary = 0;
+    char err[512];
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = NULL;
+        if (!strcmp(a, "--help")) {
+            usage();
+            return 0;
+        } else if (!strcmp(a, "--summary")) {
+            summary = 1;
+        } else if (!(v = cli_value(CMD, argc, argv, &i))) {
+            return EXIT_BADARG;
+        } else if (!strcmp(a, "--tables")) {
+            tables = v;
+        } else if (!strcmp(a, "--out")) {
+            out = v;
+        } else if (!strcmp(a, "--trace")) {
+            trace = v;
+        } else if (!strcmp(a, "--scenario")) {
+            scn_path = v;
+        } else if (!strcmp(a, "--random")) {
+            if (cli_long(CMD, "--random", v, 0, EVAL_MAX_STARTS - 500, &n_random))
+                return EXIT_BADARG;
+        } else if (!strcmp(a, "--seed")) {
+            if (cli_long(CMD, "--seed", v, 0, 2147483647L, &seed))
+                return EXIT_BADARG;
+        } else {
+            return cli_error(CMD, "unknown option '%s' (see --help)", a);
+        }
+    }
+    static scenario_t scn;
+    static cspace_t map;
+    tbl_meta_t meta;
+    scn_default(&scn);
+    if (scn_path && scn_load(&scn, scn_path, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err);
+    if (tbl_load(tables, &meta, weights, sizeof weights / sizeof weights[0], err, sizeof err))
+        return cli_error(CMD, "%s", err);
+    scn.model = (arm_model_t)meta.model;
+    if (meta.scenario_hash != (uint32_t)scn_hash(&scn))
+        return cli_error(CMD, "%s: trained for another scenario (pass its --scenario)", tables);
+    if (!out && !trace)
+        trace = NULL;
+    else if (out && !trace)
+        trace = "motion1,motion2";
+    cspace_build(&map, &scn);
+    const int n = eval_starts(&scn, &map, (int)n_random, (unsigned long)seed, starts,
+                              EVAL_MAX_STARTS);
+    eval_greedy_t g = {&meta.layout, weights};
+    for (int i = 0; i < n; i++) {
+        FILE *tf = NULL;
+        if (out && listed(trace, starts[i].name)) {
+            char path[1100];
+            snprintf(path, sizeof path, "%s/trace_%s.csv", out, starts[i].name);
+            if (!(tf = fopen(path, "w")))
+                return cli_error(CMD, "%s: cannot write: %s", path, strerror(errno)), 1;
+            fputs(eval_trace_header(), tf);
+        }
+        eval_run(&scn, &starts[i], eval_greedy, &g, tf, &results[i]);
+        if (tf && fclose(tf) != 0)
+            return cli_error(CMD, "trace: write failed"), 1;
+    }
+    if (out && write_eval_csv(out, starts, results, n) != 0)
+        return 1;
+    tally_t reach, all;
+    tally(starts, results, n, 1, &reach);
+    tally(starts, results, n, 0, &all);
+    char spath[1100];
+    FILE *sf = NULL;
+    if (out) {
+        snprintf(spath, sizeof spath, "%s/summary.txt", out);
+        sf = fopen(spath, "w");
+    }
+    for (FILE *f = stdout; f; f = (f == stdout ? sf : NULL)) {
+        fprintf(f, "%s, seed %llu, %u cycles, %s model, %u cells%s: greedy evaluation\n",
+                meta.preset, (unsigned long long)meta.seed, meta.cycles,
+                meta.model ? "rigid" : "paper", meta.layout.size,
+                meta.layout.hashed ? " (hashed)" : "");
+        print_tally(f, "reachable starts", &reach);
+        print_tally(f, "all starts", &all);
+        if (summary && out)
+            print_log_summary(f, out, meta.preset);
+    }
+    if (sf)
+        fclose(sf);
+    return 0;
+}

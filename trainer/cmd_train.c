@@ -1,0 +1,339 @@
+/* cmd_train.c - `rlarm train`: cycles of trials, the cycle log, checkpoints, resume. */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "progress.h"
+#include "tables.h"
+#include "train.h"
+
+#define CMD "train"
+#define LOG_HEADER                                                                          \
+    "cycle,successes,collisions,timeouts,steps,mean_return,obstacle_hits,limit_hits,"       \
+    "speed_penalties,arrival_speed,wall_s\n"
+
+static volatile sig_atomic_t interrupted;
+
+static void on_sigint(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+}
+
+typedef struct {
+    const char *preset;     /* --preset */
+    long seed;              /* --seed */
+    long cycles;            /* --cycles: total cycles of the run */
+    long trials;            /* --trials per cycle */
+    long every;             /* --checkpoint-every */
+    long size;              /* --size: table cells, 0 = direct */
+    const char *out;        /* --out */
+    const char *scenario;   /* --scenario */
+    const char *model;      /* --model */
+    double sigma_min, sigma_max; /* --sigma-min, --sigma-max */
+    int literal, resume, force;  /* --literal, --resume, --force */
+} train_opts_t;
+
+static void usage(void)
+{
+    puts("usage: rlarm train [--preset case1|case2] [--seed N] [--cycles N] [--trials N]\n"
+         "                   [--out DIR] [--resume] [--force] [--checkpoint-every N]\n"
+         "                   [--size CELLS] [--scenario FILE] [--model paper|rigid]\n"
+         "                   [--sigma-min NM] [--sigma-max NM] [--literal]\n"
+         "Trains from scratch (or from DIR/checkpoint.bin with --resume) and writes\n"
+         "DIR/log.csv as it goes, DIR/checkpoint.bin every few cycles and DIR/tables.bin\n"
+         "at the end. Defaults: case2, seed 1, 200 cycles of 5000 trials, DIR\n"
+         "runs/<preset>-s<seed>. --literal drops the mu and sigma bounds (the paper as\n"
+         "printed; it diverges). An existing run is only replaced with --force.");
+}
+
+static int parse(int argc, char **argv, train_opts_t *o)
+{
+    *o = (train_opts_t){"case2", 1, 200, 5000, 5, 0, NULL, NULL, NULL, -1, -1, 0, 0, 0};
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = NULL;
+        if (!strcmp(a, "--help")) {
+            usage();
+            exit(0);
+        } else if (!strcmp(a, "--resume")) {
+            o->resume = 1;
+        } else if (!strcmp(a, "--force")) {
+            o->force = 1;
+        } else if (!strcmp(a, "--literal")) {
+            o->literal = 1;
+        } else if (!(v = cli_value(CMD, argc, argv, &i))) {
+            return -1;
+        } else if (!strcmp(a, "--preset")) {
+            if (strcmp(v, "case1") && strcmp(v, "case2"))
+                return cli_error(CMD, "--preset: '%s' is not one of case1, case2", v), -1;
+            o->preset = v;
+        } else if (!strcmp(a, "--seed")) {
+            if (cli_long(CMD, "--seed", v, 0, 2147483647L, &o->seed))
+                return -1;
+        } else if (!strcmp(a, "--cycles")) {
+            if (cli_long(CMD, "--cycles", v, 1, 100000, &o->cycles))
+                return -1;
+        } else if (!strcmp(a, "--trials")) {
+            if (cli_long(CMD, "--trials", v, 1, 1000000, &o->trials))
+                return -1;
+        } else if (!strcmp(a, "--checkpoint-every")) {
+            if (cli_long(CMD, "--checkpoint-every", v, 1, 100000, &o->every))
+                return -1;
+        } else if (!strcmp(a, "--size")) {
+            if (cli_long(CMD, "--size", v, 64, RLARM_CMAC_CAPACITY, &o->size))
+                return -1;
+        } else if (!strcmp(a, "--out")) {
+            o->out = v;
+        } else if (!strcmp(a, "--scenario")) {
+            o->scenario = v;
+        } else if (!strcmp(a, "--model")) {
+            if (strcmp(v, "paper") && strcmp(v, "rigid"))
+                return cli_error(CMD, "--model: '%s' is not one of paper, rigid", v), -1;
+            o->model = v;
+        } else if (!strcmp(a, "--sigma-min")) {
+            if (cli_double(CMD, "--sigma-min", v, 0.01, 100, &o->sigma_min))
+                return -1;
+        } else if (!strcmp(a, "--sigma-max")) {
+            if (cli_double(CMD, "--sigma-max", v, 0.01, 100, &o->sigma_max))
+                return -1;
+        } else {
+            return cli_error(CMD, "unknown option '%s' (see --help)", a), -1;
+        }
+    }
+    return 0;
+}
+
+/* The run's whole state: options, scenario, trainer and where it writes. */
+typedef struct {
+    train_opts_t o;
+    scenario_t scn;
+    preset_t preset;
+    trainer_t t;
+    tbl_meta_t meta;
+    char dir[1024], log_path[1100], ckpt_path[1100], tables_path[1100];
+} run_t;
+
+static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
+
+static int set_paths(run_t *r)
+{
+    if (r->o.out)
+        snprintf(r->dir, sizeof r->dir, "%s", r->o.out);
+    else
+        snprintf(r->dir, sizeof r->dir, "runs/%s-s%ld", r->o.preset, r->o.seed);
+    snprintf(r->log_path, sizeof r->log_path, "%s/log.csv", r->dir);
+    snprintf(r->ckpt_path, sizeof r->ckpt_path, "%s/checkpoint.bin", r->dir);
+    snprintf(r->tables_path, sizeof r->tables_path, "%s/tables.bin", r->dir);
+    return 0;
+}
+
+/* mkdir -p */
+static int make_dirs(const char *path)
+{
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *p = buf + 1;; p++) {
+        const char c = *p;
+        if (c == '/' || c == '\0') {
+            *p = '\0';
+            if (mkdir(buf, 0755) != 0 && errno != EEXIST)
+                return -1;
+            *p = c;
+        }
+        if (c == '\0')
+            return 0;
+    }
+}
+
+static void fill_meta(run_t *r, uint32_t kind, uint32_t cycles)
+{
+    tbl_meta_t *m = &r->meta;
+    memset(m, 0, sizeof *m);
+    m->kind = kind;
+    m->layout = r->t.layout;
+    memcpy(m->preset, r->preset.name, sizeof m->preset);
+    m->scenario_hash = (uint32_t)scn_hash(&r->scn);
+    m->model = (uint32_t)r->scn.model;
+    m->dt = (float)r->scn.dt;
+    m->torque_max = (float)r->scn.torque_max;
+    m->params = r->t.learner.p;
+    m->seed = (uint64_t)r->o.seed;
+    m->cycles = cycles;
+    m->prng = r->t.prng;
+}
+
+static int save(run_t *r, const char *path, uint32_t kind, uint32_t cycles)
+{
+    char err[512];
+    fill_meta(r, kind, cycles);
+    if (tbl_save(path, &r->meta, r->t.w, err, sizeof err) != 0) {
+        fprintf(stderr, "rlarm train: %s\n", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* Keep the log's header and its first `cycles` rows, atomically: the rows after the
+ * checkpoint are run again and would otherwise appear twice. */
+static int truncate_log(const char *path, uint32_t cycles)
+{
+    FILE *in = fopen(path, "r");
+    if (!in)
+        return cli_error(CMD, "%s: cannot open to resume: %s", path, strerror(errno)), -1;
+    char tmp[1200], line[1024];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *out = fopen(tmp, "w");
+    if (!out) {
+        fclose(in);
+        return cli_error(CMD, "%s: cannot write: %s", tmp, strerror(errno)), -1;
+    }
+    uint32_t rows = 0;
+    int ok = fgets(line, sizeof line, in) && !strcmp(line, LOG_HEADER);
+    if (ok)
+        fputs(line, out);
+    while (ok && rows < cycles && fgets(line, sizeof line, in)) {
+        fputs(line, out);
+        rows++;
+    }
+    fclose(in);
+    ok = ok && rows == cycles;
+    if (fclose(out) != 0 || !ok || rename(tmp, path) != 0) {
+        unlink(tmp);
+        return cli_error(CMD, "%s: has %u rows, the checkpoint needs %u", path, rows, cycles),
+               -1;
+    }
+    return 0;
+}
+
+static int setup_new(run_t *r)
+{
+    if (preset_get(r->o.preset, &r->scn, (uint32_t)r->o.size, &r->preset) != 0)
+        return cli_error(CMD, "--size: %ld must be a power of two (64..%u) for hashing",
+                         r->o.size, RLARM_CMAC_CAPACITY), -1;
+    learner_params_t *p = &r->preset.params;
+    if (r->o.sigma_min > 0)
+        p->sigma_min = (float)r->o.sigma_min;
+    if (r->o.sigma_max > 0)
+        p->sigma_max = (float)r->o.sigma_max;
+    if (r->o.literal) {
+        p->mu_max = (float)INFINITY;
+        p->sigma_min = -(float)INFINITY;
+        p->sigma_max = (float)INFINITY;
+    }
+    if (learner_params_check(p) != LEARNER_OK)
+        return cli_error(CMD, "--sigma-min/--sigma-max: need sigma-min <= %g <= sigma-max",
+                         (double)p->sigma_init), -1;
+    struct stat sb;
+    if (!r->o.force && stat(r->log_path, &sb) == 0)
+        return cli_error(CMD, "%s exists: use --resume to continue it or --force to replace it",
+                         r->log_path), -1;
+    trainer_init(&r->t, &r->scn, &r->preset, weights, (uint64_t)r->o.seed, 1);
+    return 0;
+}
+
+static int setup_resume(run_t *r, uint32_t *done)
+{
+    char err[512];
+    tbl_meta_t m;
+    if (tbl_load(r->ckpt_path, &m, weights, sizeof weights / sizeof weights[0], err,
+                 sizeof err) != 0)
+        return cli_error(CMD, "%s", err), -1;
+    if (m.kind != TBL_KIND_CHECKPOINT)
+        return cli_error(CMD, "%s: not a checkpoint", r->ckpt_path), -1;
+    if (m.scenario_hash != (uint32_t)scn_hash(&r->scn))
+        return cli_error(CMD, "%s: made for another scenario (hash %08x, this one %08x)",
+                         r->ckpt_path, m.scenario_hash, (unsigned)scn_hash(&r->scn)), -1;
+    memcpy(r->preset.name, m.preset, sizeof r->preset.name);
+    r->preset.layout = m.layout;
+    r->preset.params = m.params;
+    r->o.seed = (long)m.seed;
+    trainer_init(&r->t, &r->scn, &r->preset, weights, m.seed, 0);
+    r->t.prng = m.prng;
+    *done = m.cycles;
+    return truncate_log(r->log_path, m.cycles);
+}
+
+static int log_row(FILE *log, uint32_t cycle, const train_stats_t *s, double wall)
+{
+    const double trials = s->trials ? (double)s->trials : 1.0;
+    fprintf(log, "%u,%u,%u,%u,%llu,%.6f,%u,%u,%u,%.6f,%.3f\n", cycle, s->successes,
+            s->obstacle_hits + s->limit_hits, s->timeouts, (unsigned long long)s->steps,
+            s->return_sum / trials, s->obstacle_hits, s->limit_hits, s->speed_penalties,
+            s->successes ? s->arrival_speed_sum / s->successes : 0.0, wall);
+    return fflush(log) == 0 ? 0 : -1;
+}
+
+static int train_loop(run_t *r, uint32_t done, FILE *log)
+{
+    const uint32_t total = (uint32_t)r->o.cycles;
+    const double t0 = progress_now();
+    uint64_t steps = 0;
+    for (uint32_t c = done + 1; c <= total; c++) {
+        train_stats_t s;
+        memset(&s, 0, sizeof s);
+        const double c0 = progress_now();
+        trainer_cycle(&r->t, (uint32_t)r->o.trials, &s);
+        const double wall = progress_now() - c0;
+        steps += s.steps;
+        if (log_row(log, c, &s, wall) != 0)
+            return cli_error(CMD, "%s: write failed", r->log_path), 1;
+        const double el = progress_now() - t0;
+        progress_show("%s cycle %u/%u  successes %u  collisions %u  timeouts %u  %.2f Msteps/s",
+                      r->preset.name, c, total, s.successes, s.obstacle_hits + s.limit_hits,
+                      s.timeouts, el > 0 ? (double)steps / el * 1e-6 : 0.0);
+        const int last = c == total;
+        if ((c % (uint32_t)r->o.every == 0 || last || interrupted) &&
+            (fsync(fileno(log)) != 0 || save(r, r->ckpt_path, TBL_KIND_CHECKPOINT, c) != 0))
+            return 1;
+        if (interrupted && !last) {
+            progress_done();
+            fprintf(stderr, "rlarm train: interrupted after cycle %u; checkpoint %s written, "
+                            "continue with --resume\n", c, r->ckpt_path);
+            return 130;
+        }
+    }
+    progress_done();
+    return save(r, r->tables_path, TBL_KIND_TABLES, total) ? 1 : 0;
+}
+
+int cmd_train(int argc, char **argv)
+{
+    static run_t r;
+    char err[512];
+    uint32_t done = 0;
+    memset(&r, 0, sizeof r);
+    if (parse(argc, argv, &r.o) != 0)
+        return EXIT_BADARG;
+    scn_default(&r.scn);
+    if (r.o.scenario && scn_load(&r.scn, r.o.scenario, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err);
+    if (r.o.model)
+        r.scn.model = strcmp(r.o.model, "rigid") ? ARM_MODEL_PAPER : ARM_MODEL_RIGID;
+    if (scn_validate(&r.scn, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err);
+    set_paths(&r);
+    if (r.o.resume ? setup_resume(&r, &done) : setup_new(&r))
+        return EXIT_BADARG;
+    if (done >= (uint32_t)r.o.cycles)
+        return cli_error(CMD, "--cycles: the checkpoint already has %u cycles; ask for more",
+                         done);
+    if (make_dirs(r.dir) != 0)
+        return cli_error(CMD, "%s: cannot create: %s", r.dir, strerror(errno)), 1;
+    FILE *log = fopen(r.log_path, r.o.resume ? "a" : "w");
+    if (!log)
+        return cli_error(CMD, "%s: cannot write: %s", r.log_path, strerror(errno)), 1;
+    if (!r.o.resume)
+        fputs(LOG_HEADER, log);
+    signal(SIGINT, on_sigint);
+    const int rc = train_loop(&r, done, log);
+    signal(SIGINT, SIG_DFL);
+    if (fclose(log) != 0 && rc == 0)
+        return cli_error(CMD, "%s: write failed", r.log_path), 1;
+    return rc;
+}

@@ -1,0 +1,136 @@
+/* eval.c - greedy evaluation from a fixed start set (see eval.h). */
+#include "eval.h"
+
+#include <math.h>
+#include <string.h>
+#include "train.h"
+
+/* Section 8.4's two motions: tip (0.36, 0.20) between B and C in the top right, and
+ * tip (0.30, -0.15) below C on the right, each at an IK solution that is free. */
+static const eval_start_t motions[2] = {
+    {"motion1", {2.643, 1.080}, CS_REACHABLE},
+    {"motion2", {1.948, 1.596}, CS_REACHABLE},
+};
+
+int eval_greedy(void *ctx, const arm_state_t *s, double tau[2], double *v)
+{
+    const eval_greedy_t *g = ctx;
+    float x[RLARM_INPUTS], out[RLARM_FUNCS];
+    uint32_t tiles[RLARM_CMAC_K];
+    trainer_input(s, x);
+    cmac_tiles(g->layout, x, tiles);
+    cmac_read(g->w, tiles, out);
+    tau[0] = out[RLARM_F_MU(0)];
+    tau[1] = out[RLARM_F_MU(1)];
+    if (v)
+        *v = out[RLARM_F_V];
+    return 0;
+}
+
+static int add_start(const scenario_t *s, const cspace_t *map, const char *name,
+                     const double th[2], eval_start_t *out, int n, int max)
+{
+    rl_event_t ev;
+    if (n >= max || arm_collides(s, th, &ev) || arm_at_dest(s, th))
+        return n;
+    eval_start_t *e = &out[n];
+    memset(e->name, 0, sizeof e->name);
+    strncpy(e->name, name, sizeof e->name - 1);
+    e->th[0] = th[0];
+    e->th[1] = th[1];
+    e->label = cspace_label(map, th[0], th[1]) == CS_REACHABLE ? CS_REACHABLE : CS_TRAPPED;
+    return n + 1;
+}
+
+int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned long seed,
+                eval_start_t *out, int max)
+{
+    int n = 0;
+    char name[16];
+    for (int i = 0; i < EVAL_GRID; i++) {
+        for (int j = 0; j < EVAL_GRID; j++) {
+            const double th[2] = {
+                s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (i + 0.5) / EVAL_GRID,
+                s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (j + 0.5) / EVAL_GRID};
+            snprintf(name, sizeof name, "grid%03d", i * EVAL_GRID + j);
+            n = add_start(s, map, name, th, out, n, max);
+        }
+    }
+    for (int m = 0; m < 2; m++)
+        n = add_start(s, map, motions[m].name, motions[m].th, out, n, max);
+    prng_t g;
+    prng_seed(&g, seed, 77u);
+    for (int r = 0; r < n_random && n < max; r++) {
+        arm_state_t st;
+        trainer_random_start(s, &g, &st);
+        snprintf(name, sizeof name, "rand%04d", r);
+        n = add_start(s, map, name, st.th, out, n, max);
+    }
+    return n;
+}
+
+const char *eval_trace_header(void)
+{
+    return "step,t,theta1,theta1dot,theta2,theta2dot,tau1,tau2,V,elbow_x,elbow_y,tip_x,tip_y,"
+           "event\n";
+}
+
+const char *eval_outcome_name(rl_event_kind_t k)
+{
+    switch (k) {
+    case RL_EV_SUCCESS:
+        return "success";
+    case RL_EV_OBSTACLE:
+    case RL_EV_LIMIT:
+        return "collision";
+    default:
+        return "timeout";
+    }
+}
+
+static void trace_row(FILE *f, int step, double dt, const arm_state_t *s, const double tau[2],
+                      double v, const char *event)
+{
+    double elbow[2], tip[2];
+    arm_fk(s->th, elbow, tip);
+    fprintf(f, "%d,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f,%.6f,%.6f,%s\n", step,
+            step * dt, s->th[0], s->thd[0], s->th[1], s->thd[1], tau[0], tau[1], v, elbow[0],
+            elbow[1], tip[0], tip[1], event);
+}
+
+int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn policy, void *ctx,
+             FILE *trace, eval_result_t *res)
+{
+    arm_state_t st = {{start->th[0], start->th[1]}, {0.0, 0.0}};
+    rl_event_t ev = {RL_EV_NONE, 0, {0.0f, 0.0f}};
+    double tau[2] = {0.0, 0.0}, v = 0.0;
+    int step = 0;
+    res->outcome = RL_EV_NONE;
+    res->arrival_speed = 0.0;
+    for (; step < s->max_steps; step++) {
+        const int rc = policy(ctx, &st, tau, &v);
+        if (rc != 0)
+            return rc;
+        /* The arm saturates; the trace shows what it applied. */
+        for (int j = 0; j < 2; j++)
+            tau[j] = fmax(-s->torque_max, fmin(s->torque_max, tau[j]));
+        if (trace)
+            trace_row(trace, step, s->dt, &st, tau, v, "none");
+        arm_step(s, &st, tau, 0, &ev);
+        if (reward_terminal(ev.kind)) {
+            step++;
+            break;
+        }
+    }
+    res->outcome = reward_terminal(ev.kind) ? ev.kind : RL_EV_NONE;
+    res->steps = step;
+    if (res->outcome == RL_EV_SUCCESS)
+        res->arrival_speed = fabs(st.thd[0]) + fabs(st.thd[1]);
+    if (trace) {
+        const double zero[2] = {0.0, 0.0};
+        double vend = 0.0, ignored[2];
+        policy(ctx, &st, ignored, &vend);
+        trace_row(trace, step, s->dt, &st, zero, vend, eval_outcome_name(res->outcome));
+    }
+    return 0;
+}

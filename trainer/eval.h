@@ -1,0 +1,63 @@
+/*
+ * eval.h - evaluation of a policy from a fixed, documented set of start states.
+ *
+ * The fixed set: the centres of a 20 x 20 grid over the joint box that are
+ * collision-free and not already at the destination (named gridNNN, row-major
+ * in theta1 then theta2), and the two motions of Section 8.4: motion1 "between
+ * B and C in the top right" and motion2 "below C on the right". Optionally N
+ * random starts (randNNNN) drawn as in training from a given seed. Each start is
+ * labelled reachable or trapped by the configuration-space map.
+ */
+#ifndef RLARM_EVAL_H
+#define RLARM_EVAL_H
+
+#include <stdio.h>
+#include "arm.h"
+#include "cspace.h"
+#include "rlarm_cmac.h"
+
+#define EVAL_GRID 20
+#define EVAL_MAX_STARTS 4096
+
+/* One start state, at rest. */
+typedef struct {
+    char name[16];     /* gridNNN, motion1, motion2, randNNNN */
+    double th[2];      /* rad */
+    cs_label_t label;  /* CS_REACHABLE or CS_TRAPPED */
+} eval_start_t;
+
+/* Gives the torques (Nm) to apply in state s, and optionally the critic's V there
+ * (may be NULL). Returns 0, or non-zero to abort the run (a failed link). */
+typedef int (*eval_policy_fn)(void *ctx, const arm_state_t *s, double tau[2], double *v);
+
+/* The greedy policy of a table: tau_j = mu_j(x), no sampling (saturated by the arm). */
+typedef struct {
+    const cmac_layout_t *layout; /* the CMAC */
+    const float *w;              /* its weights */
+} eval_greedy_t;
+int eval_greedy(void *ctx, const arm_state_t *s, double tau[2], double *v);
+
+/* The outcome of one start. */
+typedef struct {
+    rl_event_kind_t outcome; /* RL_EV_SUCCESS, RL_EV_OBSTACLE, RL_EV_LIMIT, or RL_EV_NONE = timeout */
+    int steps;               /* control steps taken */
+    double arrival_speed;    /* |th1dot| + |th2dot| at success, rad/s */
+} eval_result_t;
+
+/* The fixed set, then n_random random starts from seed; returns the count (<= max). */
+int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned long seed,
+                eval_start_t *out, int max);
+
+/* Run the policy from one start for at most s->max_steps steps. With trace != NULL,
+ * write the trajectory as CSV rows (see eval_trace_header). Returns the policy's
+ * non-zero code if it aborted, else 0. */
+int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn policy, void *ctx,
+             FILE *trace, eval_result_t *res);
+
+/* The header line of a trace file. */
+const char *eval_trace_header(void);
+
+/* Outcome name: success, collision or timeout. */
+const char *eval_outcome_name(rl_event_kind_t k);
+
+#endif /* RLARM_EVAL_H */

@@ -1,0 +1,324 @@
+/* tables.c - the tables/checkpoint file (format in tables.h). */
+#include "tables.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+uint32_t tbl_crc32(uint32_t crc, const void *data, size_t n)
+{
+    static uint32_t table[256];
+    static int ready;
+    if (!ready) {
+        for (uint32_t i = 0; i < 256; i++) {
+            uint32_t c = i;
+            for (int k = 0; k < 8; k++)
+                c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+            table[i] = c;
+        }
+        ready = 1;
+    }
+    const unsigned char *p = data;
+    crc = ~crc;
+    for (size_t i = 0; i < n; i++)
+        crc = table[(crc ^ p[i]) & 0xffu] ^ (crc >> 8);
+    return ~crc;
+}
+
+/* ---- little-endian byte buffer ------------------------------------------ */
+
+typedef struct {
+    unsigned char *p; /* buffer */
+    size_t n, cap;    /* bytes used, bytes available */
+    int bad;          /* 1 after a read past the end */
+} buf_t;
+
+static void put_u32(buf_t *b, uint32_t v)
+{
+    for (int i = 0; i < 4; i++)
+        b->p[b->n++] = (unsigned char)(v >> (8 * i));
+}
+
+static void put_u64(buf_t *b, uint64_t v)
+{
+    put_u32(b, (uint32_t)v);
+    put_u32(b, (uint32_t)(v >> 32));
+}
+
+static void put_f32(buf_t *b, float f)
+{
+    uint32_t v;
+    memcpy(&v, &f, 4);
+    put_u32(b, v);
+}
+
+static uint32_t get_u32(buf_t *b)
+{
+    if (b->n + 4 > b->cap) {
+        b->bad = 1;
+        return 0;
+    }
+    uint32_t v = 0;
+    for (int i = 0; i < 4; i++)
+        v |= (uint32_t)b->p[b->n++] << (8 * i);
+    return v;
+}
+
+static uint64_t get_u64(buf_t *b)
+{
+    const uint64_t lo = get_u32(b);
+    return lo | (uint64_t)get_u32(b) << 32;
+}
+
+static float get_f32(buf_t *b)
+{
+    const uint32_t v = get_u32(b);
+    float f;
+    memcpy(&f, &v, 4);
+    return f;
+}
+
+/* Bytes of the header (everything before the weights). */
+static size_t header_bytes(void)
+{
+    return 8 + 4 * 6 + 4 * 3 * RLARM_INPUTS + 16 + 4 * 4 + 4 * 8 + 4 + 8 + 4 + 8 + 8 + 4 + 4;
+}
+
+static void put_header(buf_t *b, const tbl_meta_t *m)
+{
+    const cmac_layout_t *L = &m->layout;
+    const learner_params_t *p = &m->params;
+    memcpy(b->p + b->n, TBL_MAGIC, 8); /* with its NUL */
+    b->n += 8;
+    put_u32(b, TBL_VERSION);
+    put_u32(b, m->kind);
+    put_u32(b, RLARM_JOINTS);
+    put_u32(b, RLARM_CMAC_K);
+    put_u32(b, RLARM_FUNCS);
+    put_u32(b, L->size);
+    put_u32(b, L->hashed);
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        put_f32(b, L->lo[i]);
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        put_f32(b, L->width[i]);
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        put_u32(b, L->q[i]);
+    memset(b->p + b->n, 0, 16);
+    memcpy(b->p + b->n, m->preset, strnlen(m->preset, 15));
+    b->n += 16;
+    put_u32(b, m->scenario_hash);
+    put_u32(b, m->model);
+    put_f32(b, m->dt);
+    put_f32(b, m->torque_max);
+    const float f[8] = {p->alpha,      p->beta,      p->lambda,    p->gamma,
+                        p->sigma_init, p->sigma_min, p->sigma_max, p->mu_max};
+    for (int i = 0; i < 8; i++)
+        put_f32(b, f[i]);
+    put_u32(b, p->queue_len);
+    put_u64(b, m->seed);
+    put_u32(b, m->cycles);
+    put_u64(b, m->prng.state);
+    put_u64(b, m->prng.inc);
+    put_f32(b, m->prng.spare);
+    put_u32(b, m->prng.has_spare);
+}
+
+static int fail(char *err, size_t errlen, const char *path, const char *what)
+{
+    snprintf(err, errlen, "%s: %s", path, what);
+    return -1;
+}
+
+/* Write all n bytes to fd. */
+static int write_all(int fd, const unsigned char *p, size_t n)
+{
+    while (n > 0) {
+        const ssize_t w = write(fd, p, n);
+        if (w < 0) {
+            if (errno == EINTR)
+                continue;
+            return -1;
+        }
+        p += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err, size_t errlen)
+{
+    const size_t nw = (size_t)meta->layout.size * RLARM_FUNCS;
+    buf_t b = {NULL, 0, header_bytes() + 4 * nw + 4, 0};
+    b.p = malloc(b.cap);
+    if (!b.p)
+        return fail(err, errlen, path, "out of memory");
+    put_header(&b, meta);
+    for (size_t i = 0; i < nw; i++)
+        put_f32(&b, w[i]);
+    put_u32(&b, tbl_crc32(0, b.p, b.n));
+
+    /* Atomic replace: a crash leaves either the old file or the new one. */
+    char tmp[4096];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
+        free(b.p);
+        return fail(err, errlen, path, "path too long");
+    }
+    const int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    int rc = fd < 0 ? -1 : write_all(fd, b.p, b.n);
+    if (fd >= 0 && rc == 0)
+        rc = fsync(fd);
+    if (fd >= 0 && close(fd) != 0)
+        rc = -1;
+    if (rc == 0)
+        rc = rename(tmp, path);
+    free(b.p);
+    if (rc != 0) {
+        const int e = errno;
+        if (fd >= 0)
+            unlink(tmp);
+        snprintf(err, errlen, "%s: cannot write: %s", path, strerror(e));
+        return -1;
+    }
+    return 0;
+}
+
+/* Read a whole file into a malloc'ed buffer. */
+static int read_file(const char *path, buf_t *b, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    size_t cap = 1 << 16, n = 0;
+    unsigned char *p = malloc(cap);
+    while (p) {
+        n += fread(p + n, 1, cap - n, f);
+        if (n < cap)
+            break;
+        unsigned char *q = cap < ((size_t)1 << 30) ? realloc(p, cap * 2) : NULL;
+        if (!q) {
+            free(p);
+            p = NULL;
+            break;
+        }
+        p = q;
+        cap *= 2;
+    }
+    const int bad = ferror(f);
+    fclose(f);
+    if (!p || bad) {
+        free(p);
+        return fail(err, errlen, path, !p ? "file too large" : "read error");
+    }
+    b->p = p;
+    b->n = 0;
+    b->cap = n;
+    b->bad = 0;
+    return 0;
+}
+
+static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, size_t errlen)
+{
+    char msg[160];
+    if (b->cap < 8 || memcmp(b->p, TBL_MAGIC, 8) != 0)
+        return fail(err, errlen, path, "not an rlarm tables file (bad magic)");
+    b->n = 8;
+    const uint32_t version = get_u32(b);
+    if (version != TBL_VERSION) {
+        snprintf(msg, sizeof msg, "format version %u, this build reads version %u", version,
+                 TBL_VERSION);
+        return fail(err, errlen, path, msg);
+    }
+    m->kind = get_u32(b);
+    const uint32_t joints = get_u32(b), k = get_u32(b), funcs = get_u32(b);
+    if (b->bad)
+        return fail(err, errlen, path, "truncated header");
+    if (joints != RLARM_JOINTS || k != RLARM_CMAC_K || funcs != RLARM_FUNCS) {
+        snprintf(msg, sizeof msg,
+                 "made for %u joints, K = %u, %u functions; this build has %d, %d, %d", joints,
+                 k, funcs, RLARM_JOINTS, RLARM_CMAC_K, RLARM_FUNCS);
+        return fail(err, errlen, path, msg);
+    }
+    if (m->kind != TBL_KIND_TABLES && m->kind != TBL_KIND_CHECKPOINT)
+        return fail(err, errlen, path, "unknown kind (allowed: 0 tables, 1 checkpoint)");
+    const uint32_t size = get_u32(b), hashed = get_u32(b);
+    float lo[RLARM_INPUTS], width[RLARM_INPUTS];
+    uint32_t q[RLARM_INPUTS];
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        lo[i] = get_f32(b);
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        width[i] = get_f32(b);
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        q[i] = get_u32(b);
+    if (b->bad)
+        return fail(err, errlen, path, "truncated header");
+    if (cmac_layout_init(&m->layout, lo, width, q, size) != CMAC_OK ||
+        m->layout.hashed != hashed)
+        return fail(err, errlen, path, "invalid CMAC layout");
+    if (b->n + 16 > b->cap)
+        return fail(err, errlen, path, "truncated header");
+    memcpy(m->preset, b->p + b->n, 16);
+    m->preset[15] = '\0';
+    b->n += 16;
+    m->scenario_hash = get_u32(b);
+    m->model = get_u32(b);
+    m->dt = get_f32(b);
+    m->torque_max = get_f32(b);
+    learner_params_t *p = &m->params;
+    float *f[8] = {&p->alpha,      &p->beta,      &p->lambda,    &p->gamma,
+                   &p->sigma_init, &p->sigma_min, &p->sigma_max, &p->mu_max};
+    for (int i = 0; i < 8; i++)
+        *f[i] = get_f32(b);
+    p->queue_len = get_u32(b);
+    m->seed = get_u64(b);
+    m->cycles = get_u32(b);
+    m->prng.state = get_u64(b);
+    m->prng.inc = get_u64(b);
+    m->prng.spare = get_f32(b);
+    m->prng.has_spare = get_u32(b);
+    if (b->bad)
+        return fail(err, errlen, path, "truncated header");
+    if (learner_params_check(p) != LEARNER_OK)
+        return fail(err, errlen, path, "invalid learning parameters");
+    if ((m->prng.inc & 1u) == 0 || m->prng.has_spare > 1u || m->model > 1u)
+        return fail(err, errlen, path, "invalid generator state or model");
+    return 0;
+}
+
+int tbl_load(const char *path, tbl_meta_t *meta, float *w, size_t cap, char *err, size_t errlen)
+{
+    buf_t b;
+    if (read_file(path, &b, err, errlen) != 0)
+        return -1;
+    tbl_meta_t m;
+    int rc = -1;
+    /* The CRC first: a file that fails it is reported as corrupted, whatever it says. */
+    if (b.cap < header_bytes() + 4) {
+        fail(err, errlen, path, "truncated (shorter than a header)");
+    } else if (tbl_crc32(0, b.p, b.cap - 4) !=
+               ((uint32_t)b.p[b.cap - 4] | (uint32_t)b.p[b.cap - 3] << 8 |
+                (uint32_t)b.p[b.cap - 2] << 16 | (uint32_t)b.p[b.cap - 1] << 24)) {
+        if (b.cap >= 8 && memcmp(b.p, TBL_MAGIC, 8) != 0)
+            fail(err, errlen, path, "not an rlarm tables file (bad magic)");
+        else
+            fail(err, errlen, path, "CRC-32 mismatch: truncated or corrupted");
+    } else if (parse_header(&b, &m, path, err, errlen) == 0) {
+        const size_t nw = (size_t)m.layout.size * RLARM_FUNCS;
+        if (b.n + 4 * nw + 4 != b.cap) {
+            fail(err, errlen, path, "weights do not match the layout's size");
+        } else if (nw > cap) {
+            fail(err, errlen, path, "table larger than this build's capacity");
+        } else {
+            for (size_t i = 0; i < nw; i++)
+                w[i] = get_f32(&b);
+            *meta = m;
+            rc = 0;
+        }
+    }
+    free(b.p);
+    return rc;
+}

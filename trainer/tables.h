@@ -1,0 +1,77 @@
+/*
+ * tables.h - the trained-tables file and the training checkpoint: one binary
+ * format, all fields little-endian, floats IEEE 754 binary32.
+ *
+ *   offset  size         field
+ *   0       8            magic "RLARMTB\0"
+ *   8       4  u32       format version (TBL_VERSION)
+ *   12      4  u32       kind: 0 tables, 1 checkpoint
+ *   16      4  u32       joints J (2)
+ *   20      4  u32       K, quantizing functions
+ *   24      4  u32       functions per cell F = 1 + 2J (V, mu_1..mu_J, sigma_1..sigma_J)
+ *   28      4  u32       size: cells in the table
+ *   32      4  u32       hashed (0 direct, 1 hashed)
+ *   36      4N f32       lo[N]      N = 2J inputs: th1, th1dot, th2, th2dot
+ *   ..      4N f32       width[N]
+ *   ..      4N u32       q[N]
+ *   ..      16 char      preset name, NUL padded ("case1", "case2", ...)
+ *   ..      4  u32       scenario hash (scn_hash)
+ *   ..      4  u32       model (0 paper, 1 rigid)
+ *   ..      4  f32       dt, s
+ *   ..      4  f32       torque_max, Nm
+ *   ..      4x8 f32      alpha, beta, lambda, gamma, sigma_init, sigma_min, sigma_max, mu_max
+ *   ..      4  u32       queue_len
+ *   ..      8  u64       seed
+ *   ..      4  u32       cycles trained
+ *   ..      8  u64       PRNG state   } the generator as it stands after the last
+ *   ..      8  u64       PRNG inc     } cycle: a checkpoint resumes from it
+ *   ..      4  f32       PRNG spare   }
+ *   ..      4  u32       PRNG has_spare }
+ *   ..      4*size*F f32 weights, cell-major: w[cell * F + f]
+ *   end-4   4  u32       CRC-32 (IEEE 802.3, zlib's crc32) of every byte before it
+ */
+#ifndef RLARM_TABLES_H
+#define RLARM_TABLES_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "rlarm_cmac.h"
+#include "rlarm_learner.h"
+#include "rlarm_prng.h"
+
+#define TBL_MAGIC "RLARMTB"
+#define TBL_VERSION 1u
+#define TBL_KIND_TABLES 0u
+#define TBL_KIND_CHECKPOINT 1u
+
+/* Everything a tables file or checkpoint holds but the weights. */
+typedef struct {
+    uint32_t kind;                 /* TBL_KIND_* */
+    cmac_layout_t layout;          /* the CMAC the weights were made for */
+    char preset[16];               /* preset name, NUL terminated */
+    uint32_t scenario_hash;        /* scn_hash of the training scenario */
+    uint32_t model;                /* arm_model_t */
+    float dt;                      /* control interval, s */
+    float torque_max;              /* Nm */
+    learner_params_t params;       /* learning constants */
+    uint64_t seed;                 /* training seed */
+    uint32_t cycles;               /* cycles trained */
+    prng_t prng;                   /* generator after the last cycle */
+} tbl_meta_t;
+
+/* CRC-32 (reflected, polynomial 0xEDB88320, init and final xor 0xFFFFFFFF), continued
+ * from crc (start with 0). crc32("123456789") = 0xCBF43926. */
+uint32_t tbl_crc32(uint32_t crc, const void *data, size_t n);
+
+/* Write meta and the weights w (layout.size * RLARM_FUNCS floats) to path atomically:
+ * a temporary file in the same folder, flushed and fsync'ed, then renamed over path.
+ * 0, or -1 with a message in err. */
+int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err, size_t errlen);
+
+/* Read path into meta and w (room for cap floats). Checks magic, version, joints,
+ * K, functions, the layout, sizes and the CRC before anything is used; a
+ * truncated, corrupted, wrong-version or wrong-layout file is an error, never a
+ * partial load (w is written only after every check passed). 0, or -1 with a message. */
+int tbl_load(const char *path, tbl_meta_t *meta, float *w, size_t cap, char *err, size_t errlen);
+
+#endif /* RLARM_TABLES_H */

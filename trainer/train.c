@@ -1,0 +1,142 @@
+/* train.c - the training loop of Section 8.2 (see train.h). */
+#include "train.h"
+
+#include <math.h>
+#include <string.h>
+#include "rlarm_reward.h"
+
+#define PRNG_STREAM 54u
+#define CYCLE_VEL_LO (-12.0f)  /* rad/s: Q = 6 elements of 4 rad/s cover -12..12 */
+#define VEL_WIDTH 4.0f
+#define VEL_Q 6u
+
+int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p)
+{
+    float pos_width;
+    uint32_t pos_q;
+    if (strcmp(name, "case1") == 0) {
+        pos_width = 1.0f; /* resolution 0.25 rad */
+        pos_q = 6u;
+    } else if (strcmp(name, "case2") == 0) {
+        pos_width = 0.5f; /* resolution 0.125 rad */
+        pos_q = 12u;
+    } else {
+        return -1;
+    }
+    const float lo[RLARM_INPUTS] = {(float)s->th_min[0], CYCLE_VEL_LO, (float)s->th_min[1],
+                                    CYCLE_VEL_LO};
+    const float width[RLARM_INPUTS] = {pos_width, VEL_WIDTH, pos_width, VEL_WIDTH};
+    const uint32_t q[RLARM_INPUTS] = {pos_q, VEL_Q, pos_q, VEL_Q};
+    const uint32_t direct = RLARM_CMAC_K * pos_q * pos_q * VEL_Q * VEL_Q;
+    if (cmac_layout_init(&p->layout, lo, width, q, size ? size : direct) != CMAC_OK)
+        return -1;
+    memset(p->name, 0, sizeof p->name);
+    strncpy(p->name, name, sizeof p->name - 1);
+    learner_default_params(&p->params);
+    p->params.mu_max = (float)s->torque_max;
+    return 0;
+}
+
+int trainer_init(trainer_t *t, const scenario_t *s, const preset_t *p, float *w, uint64_t seed,
+                 int init)
+{
+    t->scn = s;
+    t->layout = p->layout;
+    t->w = w;
+    prng_seed(&t->prng, seed, PRNG_STREAM);
+    return learner_init(&t->learner, &p->params, w, p->layout.size, init);
+}
+
+void trainer_input(const arm_state_t *s, float x[RLARM_INPUTS])
+{
+    x[0] = (float)s->th[0];
+    x[1] = (float)s->thd[0];
+    x[2] = (float)s->th[1];
+    x[3] = (float)s->thd[1];
+}
+
+/* Uniform double in [lo, hi) from 32 random bits. */
+static double uniform_in(prng_t *g, double lo, double hi)
+{
+    return lo + (hi - lo) * ((double)prng_u32(g) * (1.0 / 4294967296.0));
+}
+
+void trainer_random_start(const scenario_t *s, prng_t *g, arm_state_t *st)
+{
+    rl_event_t ev;
+    do {
+        st->th[0] = uniform_in(g, s->th_min[0], s->th_max[0]);
+        st->th[1] = uniform_in(g, s->th_min[1], s->th_max[1]);
+    } while (arm_collides(s, st->th, &ev) || arm_at_dest(s, st->th));
+    st->thd[0] = st->thd[1] = 0.0;
+}
+
+rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st)
+{
+    const scenario_t *s = t->scn;
+    learner_t *l = &t->learner;
+    arm_state_t arm;
+    float x[RLARM_INPUTS], out[RLARM_FUNCS], next[RLARM_FUNCS];
+    uint32_t tiles[RLARM_CMAC_K], next_tiles[RLARM_CMAC_K];
+    double ret = 0.0;
+    rl_event_kind_t end = RL_EV_NONE;
+
+    trainer_random_start(s, &t->prng, &arm);
+    learner_reset(l);
+    trainer_input(&arm, x);
+    cmac_tiles(&t->layout, x, tiles);
+    cmac_read(t->w, tiles, out);
+    st->trials++;
+    for (int step = 0; step < s->max_steps; step++) {
+        float tau[RLARM_JOINTS], e[2 * RLARM_JOINTS];
+        learner_act(out, &t->prng, tau, e);
+        const double torque[2] = {tau[0], tau[1]};
+        rl_event_t ev;
+        arm_step(s, &arm, torque, 0, &ev);
+        const float r = reward_schedule(&ev);
+        const int terminal = reward_terminal(ev.kind);
+        float v_next = 0.0f;
+        if (!terminal) {
+            trainer_input(&arm, x);
+            cmac_tiles(&t->layout, x, next_tiles);
+            cmac_read(t->w, next_tiles, next);
+            v_next = next[RLARM_F_V];
+        }
+        learner_update(l, tiles, e, learner_td_error(l, r, out[RLARM_F_V], v_next, terminal));
+        st->steps++;
+        ret += (double)r;
+        if (ev.kind == RL_EV_NONE && r < 0.0f)
+            st->speed_penalties++;
+        if (terminal) {
+            end = ev.kind;
+            break;
+        }
+        /* The next action comes from the weights as just updated (on-line learning). */
+        memcpy(tiles, next_tiles, sizeof tiles);
+        cmac_read(t->w, tiles, out);
+    }
+    switch (end) {
+    case RL_EV_SUCCESS:
+        st->successes++;
+        break;
+    case RL_EV_OBSTACLE:
+        st->obstacle_hits++;
+        break;
+    case RL_EV_LIMIT:
+        st->limit_hits++;
+        break;
+    default:
+        st->timeouts++;
+        break;
+    }
+    if (end == RL_EV_SUCCESS)
+        st->arrival_speed_sum += fabs(arm.thd[0]) + fabs(arm.thd[1]);
+    st->return_sum += ret;
+    return end;
+}
+
+void trainer_cycle(trainer_t *t, uint32_t n, train_stats_t *st)
+{
+    for (uint32_t i = 0; i < n; i++)
+        (void)trainer_trial(t, st);
+}

@@ -1,0 +1,63 @@
+/*
+ * train.h - the training loop of Section 8.2: cycles of trials from random
+ * collision-free starts at rest, the learner stepping on-line at every control step.
+ */
+#ifndef RLARM_TRAIN_H
+#define RLARM_TRAIN_H
+
+#include <stdint.h>
+#include "arm.h"
+#include "rlarm_cmac.h"
+#include "rlarm_learner.h"
+#include "rlarm_prng.h"
+
+/* A named CMAC layout and learning constants (Section 8.1: case1, case2). */
+typedef struct {
+    char name[16];           /* "case1", "case2" */
+    cmac_layout_t layout;    /* the CMAC */
+    learner_params_t params; /* learning constants */
+} preset_t;
+
+/* Fill p with preset `name` (case1: positions 1.0 rad x Q 6; case2: 0.5 rad x Q 12;
+ * velocities 4 rad/s x Q 6 from -12 rad/s; positions from the lower joint limits of s).
+ * size = 0 keeps the direct size K*prod(Q); another power of two hashes into it.
+ * 0, or -1 when the name or size is not allowed. */
+int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p);
+
+/* Outcome counts of some trials. */
+typedef struct {
+    uint32_t trials, successes, obstacle_hits, limit_hits, timeouts, speed_penalties;
+    uint64_t steps;             /* control steps taken */
+    double return_sum;          /* sum over trials of the undiscounted return */
+    double arrival_speed_sum;   /* sum over successes of |th1dot| + |th2dot|, rad/s */
+} train_stats_t;
+
+/* A trainer: scenario, CMAC, learner, generator. The weights are the caller's
+ * (cmac_weights(layout) floats). */
+typedef struct {
+    const scenario_t *scn;   /* the task */
+    cmac_layout_t layout;    /* the CMAC */
+    learner_t learner;       /* critic and actor on w */
+    prng_t prng;             /* every random number of training comes from here */
+    float *w;                /* the table */
+} trainer_t;
+
+/* Set up t on preset p and weights w; init != 0 starts from Section 8.1's values.
+ * Seeds the generator with (seed, 54). Returns learner_init's code. */
+int trainer_init(trainer_t *t, const scenario_t *s, const preset_t *p, float *w, uint64_t seed,
+                 int init);
+
+/* A uniformly random collision-free start at rest, not already at the destination. */
+void trainer_random_start(const scenario_t *s, prng_t *g, arm_state_t *st);
+
+/* One trial from a random start; adds its outcome to st. Returns the final event kind
+ * (RL_EV_NONE for a timeout). */
+rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st);
+
+/* n trials (one cycle is 5,000). */
+void trainer_cycle(trainer_t *t, uint32_t n, train_stats_t *st);
+
+/* The float CMAC input of a joint state: (th1, th1dot, th2, th2dot). */
+void trainer_input(const arm_state_t *s, float x[RLARM_INPUTS]);
+
+#endif /* RLARM_TRAIN_H */
