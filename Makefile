@@ -12,7 +12,7 @@
 CC       ?= gcc
 CASE     ?= case2
 SEED     ?= 1
-OUT      ?= runs/$(CASE)
+OUT      ?= runs/$(CASE)-s$(SEED)
 BUILD    := build
 PYTHON   := $(shell for p in /usr/bin/python3 python3; do $$p -c 'import numpy' >/dev/null 2>&1 && { echo $$p; break; }; done)
 DEPS     := sh tools/deps.sh
@@ -24,6 +24,8 @@ FPFLAGS  := -ffp-contract=off -fno-fast-math
 WARN     := -std=c99 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wundef \
             -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wdouble-promotion
 CORE_WARN := $(WARN) -Wconversion -Wfloat-conversion
+# Check's float assertions are variadic (they promote), and suites are declared by the runner.
+TEST_WARN := -Wno-double-promotion -Wno-missing-prototypes
 OPT      ?= -O2
 CFLAGS   ?= $(OPT) -g
 INC      := -Iinclude -Itrainer
@@ -42,7 +44,7 @@ TRAINER_O := $(call obj,$(BUILD)/host,$(TRAINER_SRC))
 MAIN_O    := $(call obj,$(BUILD)/host,trainer/main.c)
 TEST_O    := $(call obj,$(BUILD)/host,$(TEST_SRC) tests/run_tests.c)
 
-.PHONY: all train check check-unit bench clean deps-build deps-check
+.PHONY: all train check check-unit bench bench-host clean deps-build deps-check
 all: $(BUILD)/rlarm
 
 deps-build:
@@ -60,7 +62,7 @@ $(BUILD)/host/trainer/%.o: trainer/%.c Makefile | deps-build
 
 $(BUILD)/host/tests/%.o: tests/%.c Makefile $(BUILD)/suites.inc | deps-check
 	@mkdir -p $(dir $@)
-	$(CC) $(WARN) $(HOST_CFLAGS) -I$(BUILD) $$(pkg-config --cflags check) -c $< -o $@
+	$(CC) $(WARN) $(TEST_WARN) $(HOST_CFLAGS) -I$(BUILD) $$(pkg-config --cflags check) -c $< -o $@
 
 $(BUILD)/rlarm: $(MAIN_O) $(TRAINER_O) $(CORE_O)
 	$(CC) $(CFLAGS) $^ -o $@ -lm
@@ -74,8 +76,11 @@ $(BUILD)/run_tests: $(TEST_O) $(TRAINER_O) $(CORE_O)
 	$(CC) $(CFLAGS) $^ -o $@ $$(pkg-config --libs check) -lm
 
 # ---- train: the quick start's main job --------------------------------------
+# Replaces the run in $(OUT); runs/last points at the latest one.
+TRAIN_FLAGS ?=
 train: $(BUILD)/rlarm
-	./$(BUILD)/rlarm train --preset $(CASE) --seed $(SEED) --out $(OUT)
+	./$(BUILD)/rlarm train --preset $(CASE) --seed $(SEED) --out $(OUT) --force $(TRAIN_FLAGS)
+	@mkdir -p runs && ln -sfn $(abspath $(OUT)) runs/last
 	./$(BUILD)/rlarm eval --tables $(OUT)/tables.bin --out $(OUT) --summary
 
 # ---- check: every test ---------------------------------------------------------
@@ -83,7 +88,8 @@ CHECK_EXTRA :=
 check-unit: $(BUILD)/run_tests $(BUILD)/rlarm
 	CK_FORK=no ./$(BUILD)/run_tests
 
-bench: $(BUILD)/rlarm
+BENCH_EXTRA :=
+bench-host: $(BUILD)/rlarm
 	./$(BUILD)/rlarm bench
 
 clean:
@@ -93,5 +99,6 @@ clean:
 -include $(wildcard firmware/*.mk tools/*.mk tests/*.mk)
 
 check: deps-check check-unit $(CHECK_EXTRA)
+bench: bench-host $(BENCH_EXTRA)
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

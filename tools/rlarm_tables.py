@@ -203,7 +203,7 @@ def write_tables(path_or_none, *, K, lo, width, q, size, weights, joints=2, kind
     b += struct.pack("<IQI", queue_len, seed, cycles)
     b += struct.pack("<QQfI", 0x853C49E6748FEA9B, 0xDA3E39CB94B95BDB, 0.0, 0)
     w = np.asarray(weights, "<f4").reshape(size, F)
-    assert len(b) == 36 + 12 * N + 88
+    assert len(b) == 36 + 12 * N + 104
     b += w.tobytes()
     b += struct.pack("<I", (zlib.crc32(bytes(b)) & M32) if crc is None else crc)
     if path_or_none is not None:

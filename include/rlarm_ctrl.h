@@ -1,0 +1,169 @@
+/*
+ * rlarm_ctrl.h - the freestanding control loop: trained CMAC tables in, torques out.
+ *
+ * CMSIS-DSP's PID is the model: a transparent instance, ctrl_init / ctrl_reset /
+ * ctrl_step. The tables are a caller-owned descriptor (ctrl_tables_t): the CMAC
+ * layout, the number format and const pointers to one array per function. The
+ * same code runs on the host (unit tests, and the host reference of the
+ * processor-in-the-loop test) and on the MCU, where the descriptor and its arrays
+ * come from the header tools/rlarm_export.py generates and live in flash.
+ *
+ * One greedy step, tau_j = mu_j(x) (the paper's policy without exploration):
+ *   1. validate x: every input finite; angle j in [th_min_j, th_max_j] (the joint
+ *      box plus a margin), |rate j| <= rate_max. Otherwise tau = 0 and a fault flag.
+ *   2. the K tiles of x, exactly cmac_tiles (rlarm_cmac.h).
+ *   3. mu_j = sum over the K tiles, in tiling order 0..K-1:
+ *        float32 tables: acc = 0.0f; acc += mu_j[tile_k]  (cmac_read's order and
+ *                        start, so host and MCU agree bit for bit);
+ *        int16 tables:   mu_j = (float)(sum of the K int16 values as int32) * scale_j
+ *                        (an exact integer sum, one rounding).
+ *   4. tau_j = mu_j saturated to [-torque_max, +torque_max]; a non-finite mu_j
+ *      (a corrupted table) gives tau = 0 and CTRL_FAULT_TABLE.
+ * No allocation, no I/O, no data-dependent loop: every loop runs RLARM_INPUTS,
+ * RLARM_CMAC_K or RLARM_JOINTS times.
+ *
+ * Int16 quantization (tools/rlarm_export.py and any C re-quantization agree on
+ * every integer; all in IEEE double):
+ *   scale = max_cell |w| / 32767   (1.0 when the table is all zero)
+ *   q     = sign(w) * floor(|w| / scale + 0.5), saturated to [-32767, 32767]
+ *   the descriptor's scale is (float)scale; dequantized w' = q * scale, so
+ *   |w - w'| <= scale / 2 per weight and <= K * scale / 2 per function output.
+ *
+ * On-line learning (compile with -DRLARM_CTRL_LEARN=1): ctrl_learn_init copies the
+ * tables into a caller-owned RAM table of float weights, cell-major as the core
+ * expects, and ctrl_learn_step runs the core learner on it (sampled torques, the
+ * TD(lambda) critic and the REINFORCE actor of rlarm_learner.h), one visit per call.
+ */
+#ifndef RLARM_CTRL_H
+#define RLARM_CTRL_H
+
+#include <stdint.h>
+#include "rlarm_config.h"
+#include "rlarm_cmac.h"
+
+#ifndef RLARM_CTRL_LEARN
+#define RLARM_CTRL_LEARN 0
+#endif
+#if RLARM_CTRL_LEARN
+#include "rlarm_learner.h"
+#include "rlarm_prng.h"
+#endif
+
+/* Version of the descriptor the generated headers fill; a header of another
+ * version stops the build with #error. */
+#define CTRL_TABLES_VERSION 1
+
+/* Default sensor and actuator limits of the default scenario (PAPER-NOTES): the
+ * joint box pi/4..7pi/4, -3pi/4..3pi/4 rad widened by a margin, a rate bound well
+ * above any the trained arm reaches, and the torque limit. Override with -D. */
+#ifndef RLARM_CTRL_TH1_MIN
+#define RLARM_CTRL_TH1_MIN 0.685398163f /* rad: pi/4 - 0.1 */
+#endif
+#ifndef RLARM_CTRL_TH1_MAX
+#define RLARM_CTRL_TH1_MAX 5.597787144f /* rad: 7pi/4 + 0.1 */
+#endif
+#ifndef RLARM_CTRL_TH2_MIN
+#define RLARM_CTRL_TH2_MIN (-2.456194490f) /* rad: -3pi/4 - 0.1 */
+#endif
+#ifndef RLARM_CTRL_TH2_MAX
+#define RLARM_CTRL_TH2_MAX 2.456194490f /* rad: 3pi/4 + 0.1 */
+#endif
+#ifndef RLARM_CTRL_RATE_MAX
+#define RLARM_CTRL_RATE_MAX 100.0f /* rad/s */
+#endif
+#ifndef RLARM_CTRL_TORQUE_MAX
+#define RLARM_CTRL_TORQUE_MAX 20.0f /* Nm */
+#endif
+
+/* Number formats of the tables. */
+#define CTRL_FMT_F32 0u /* float32 weights */
+#define CTRL_FMT_I16 1u /* int16 weights with a per-table scale */
+
+/* Status codes: 0 for success, negative for errors. */
+#define CTRL_OK 0
+#define CTRL_E_LAYOUT (-1) /* cmac_layout_init refused lo, width, q or size */
+#define CTRL_E_HASHED (-2) /* the descriptor's hashed flag disagrees with its layout */
+#define CTRL_E_FORMAT (-3) /* unknown format, or a mu table (or its scale) missing */
+#define CTRL_E_LIMITS (-4) /* a limit not finite, min > max, or a bound not > 0 */
+#define CTRL_E_LEARN (-5)  /* learning needs all RLARM_FUNCS tables, or bad params */
+
+/* Fault flags of one step (ORed; 0 = a good step). A step with any flag outputs 0 Nm. */
+#define CTRL_FAULT_NONFINITE 0x1u /* some input is NaN or infinite */
+#define CTRL_FAULT_RANGE 0x2u     /* some input outside the accepted box */
+#define CTRL_FAULT_TABLE 0x4u     /* a table gave a non-finite torque */
+
+/* Trained tables, as compiled in (flash) or loaded (host). Read-only. */
+typedef struct {
+    uint32_t version;                     /* CTRL_TABLES_VERSION */
+    float lo[RLARM_INPUTS];               /* CMAC lower bound of input i (rad, rad/s) */
+    float width[RLARM_INPUTS];            /* quantizing interval of input i */
+    uint32_t q[RLARM_INPUTS];             /* resolution elements of input i */
+    uint32_t size;                        /* cells per function table */
+    uint32_t hashed;                      /* 1 when hashed (must match the layout) */
+    uint32_t format;                      /* CTRL_FMT_F32 or CTRL_FMT_I16 */
+    const float *f32[RLARM_FUNCS];        /* per function f (RLARM_F_*): size floats, or NULL */
+    const int16_t *i16[RLARM_FUNCS];      /* per function f: size int16, or NULL */
+    float scale[RLARM_FUNCS];             /* int16: value of one unit of function f's table */
+} ctrl_tables_t;
+
+/* What the controller accepts and outputs. */
+typedef struct {
+    float th_min[RLARM_JOINTS]; /* lowest accepted angle of joint j, rad */
+    float th_max[RLARM_JOINTS]; /* highest accepted angle of joint j, rad */
+    float rate_max;             /* largest accepted |rate|, rad/s */
+    float torque_max;           /* output saturation, Nm */
+} ctrl_limits_t;
+
+/* The controller; the caller owns it and the tables it points to. */
+typedef struct {
+    cmac_layout_t layout;     /* the CMAC, from the descriptor */
+    const ctrl_tables_t *tab; /* the tables */
+    ctrl_limits_t lim;        /* limits, checked */
+    float in_lo[RLARM_INPUTS]; /* accepted lower bound of input i (from lim) */
+    float in_hi[RLARM_INPUTS]; /* accepted upper bound of input i (from lim) */
+    uint32_t steps;           /* steps since reset */
+    uint32_t faults;          /* faulted steps since reset */
+    uint32_t last_fault;      /* CTRL_FAULT_* flags of the latest step */
+#if RLARM_CTRL_LEARN
+    learner_t learner;            /* the core learner on the RAM table */
+    prng_t prng;                  /* exploration noise */
+    float *w;                     /* RAM table: size * RLARM_FUNCS floats, cell-major */
+    uint32_t prev_tiles[RLARM_CMAC_K]; /* the previous visit's tiles */
+    float prev_e[2 * RLARM_JOINTS];    /* its eligibilities */
+    float prev_v;                 /* its V */
+    uint32_t have_prev;           /* 1 when a visit awaits its TD update */
+#endif
+} ctrl_instance_t;
+
+/* The RLARM_CTRL_* defaults above. */
+void ctrl_limits_default(ctrl_limits_t *lim);
+
+/* Attach tables tab and limits lim (copied) to c and reset it. CTRL_OK, or a
+ * CTRL_E_* code (c is then unusable). */
+int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t *lim);
+
+/* Zero the counters (and, when learning, forget the pending visit and traces). */
+void ctrl_reset(ctrl_instance_t *c);
+
+/* One greedy control step. x = (th_1, thdot_1, ..., th_J, thdot_J) in rad and
+ * rad/s; tau receives J torques in Nm, each finite and within +/- torque_max.
+ * Returns the CTRL_FAULT_* flags (0 for a good step; tau = 0 otherwise). */
+uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS]);
+
+#if RLARM_CTRL_LEARN
+/* Start on-line learning: copy every function of the tables (all RLARM_FUNCS must
+ * be present; int16 ones are dequantized) into w (tab->size * RLARM_FUNCS floats,
+ * caller-owned RAM), attach the core learner with params p and seed the noise.
+ * CTRL_OK or CTRL_E_LEARN. */
+int ctrl_learn_init(ctrl_instance_t *c, const learner_params_t *p, float *w, uint64_t seed);
+
+/* One on-line learning step at state x, r being the reward of the transition that
+ * led to x and terminal != 0 when that transition ended the trial. Updates the
+ * previous visit with its TD error (eq. 5, 6, 10), then, unless terminal, samples
+ * tau ~ N(mu(x), sigma(x)) from the updated weights (saturated for the output).
+ * A fault, or terminal, gives tau = 0 and ends the trial. Returns the fault flags. */
+uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float r, int terminal,
+                         float tau[RLARM_JOINTS]);
+#endif
+
+#endif /* RLARM_CTRL_H */

@@ -1,0 +1,456 @@
+#!/usr/bin/env python3
+"""figures.py - data files and gnuplot figures of rlarm runs (Tham & Prager 1992, Figs 4-21).
+
+    figures.py --run runs/last [--compare RUN...] [--tablesize CSV] [--out runs/figures]
+               [--rlarm build/rlarm] [--scenario FILE] [--format png|svg]
+    figures.py --copy-main DIR [--out runs/figures]    copy the main figures (README)
+
+For the run (RUN/log.csv, tables.bin, eval.csv, trace_<start>.csv), into OUT:
+    <run>_learning        successes, collisions, timeouts, steps/70 per cycle (Figs 4, 8)
+    <run>_V               V(theta1, theta2) at th1dot = th2dot = 0.5 rad/s (Figs 5, 9)
+    <run>_mu, <run>_sigma mu1, mu2 and sigma1, sigma2 the same way (Figs 6, 7, 10, 11)
+    <run>_workspace_<start>  the arm at every step of a traced motion (Figs 12, 17)
+    <run>_trace_<start>   joint positions, velocities, torques and V per step (Figs 13-16, 18-21)
+    <run>_cspace          blocked / trapped / reachable configurations and the
+                          evaluation's starts by outcome (not in the paper)
+and, over runs:
+    learning_compare      Case 1 and Case 2 on the same axes (mean and min-max over seeds)
+    tablesize             evaluation success rate against flash bytes (firmware study)
+Data files go to OUT/data/, one per figure, whitespace separated with a header comment.
+"""
+
+import argparse
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import rlarm_geom  # noqa: E402
+import rlarm_io  # noqa: E402
+import rlarm_tables  # noqa: E402
+from summary import PAPER, run_case  # noqa: E402
+
+GP = os.path.join(HERE, "gnuplot")
+SURF_N = 181          # grid points per joint for the surfaces
+SURF_RATE = 0.5       # th1dot = th2dot for the surfaces, rad/s (Section 8.3)
+CASE_TITLE = {"case1": "Case 1 (0.25 rad)", "case2": "Case 2 (0.125 rad)"}
+OUTCOME_STYLE = ("success", "collision", "timeout")
+
+
+def esc(s):
+    """Text for a gnuplot enhanced-mode string in single quotes."""
+    return str(s).replace("'", "''").replace("_", "\\_").replace("^", "\\^").replace("@", "\\@")
+
+
+class Plotter:
+    def __init__(self, out, fmt="png", gnuplot="gnuplot", verbose=True):
+        self.out = out
+        self.data = os.path.join(out, "data")
+        self.fmt = fmt
+        self.gnuplot = gnuplot
+        self.made = []
+        self.verbose = verbose
+        os.makedirs(self.data, exist_ok=True)
+
+    def path(self, name):
+        return os.path.join(self.data, name)
+
+    def plot(self, script, name, **var):
+        """Run tools/gnuplot/<script>.gp with string variables var, writing OUT/name.fmt."""
+        target = os.path.join(self.out, "%s.%s" % (name, self.fmt))
+        var = dict(var, out=target, term=self.fmt)
+        for i, n in enumerate(var.pop("names", "").split("|"), 1):
+            var["name%d" % i] = n
+        defs = "; ".join("%s='%s'" % (k, str(v).replace("'", "''")) for k, v in var.items())
+        cmd = [self.gnuplot, "-e", defs, os.path.join(GP, script + ".gp")]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0 or not os.path.exists(target) or os.path.getsize(target) == 0:
+            sys.stderr.write(r.stderr)
+            raise SystemExit("figures: gnuplot %s.gp failed for %s" % (script, target))
+        # gnuplot warnings (e.g. empty ranges) are worth seeing, not fatal
+        for line in r.stderr.splitlines():
+            if line.strip() and "no valid points" not in line and not line.startswith(" "):
+                sys.stderr.write("figures: gnuplot %s: %s\n" % (script, line))
+        self.made.append(target)
+        if self.verbose:
+            print("figures: wrote %s" % target)
+        return target
+
+
+def write_table(path, header, cols, fmt="%.6g"):
+    cols = [np.asarray(c) for c in cols]
+    with open(path, "w") as fh:
+        fh.write("# " + " ".join(header) + "\n")
+        for row in zip(*cols):
+            fh.write(" ".join(fmt % v if not isinstance(v, (str, np.str_)) else v
+                              for v in row) + "\n")
+    return path
+
+
+# ---- learning curves ---------------------------------------------------------------
+def learning(p, run, name, case, log):
+    d = p.path("%s_learning.dat" % name)
+    trials = log["successes"] + log["collisions"] + log["timeouts"]
+    write_table(d, ("cycle", "successes", "collisions", "timeouts", "steps/70", "steps/trial"),
+                (log["cycle"], log["successes"], log["collisions"], log["timeouts"],
+                 log["steps"] / 70.0, log["steps"] / np.maximum(trials, 1)))
+    pp = PAPER.get(case, {})
+    return p.plot("learning", "%s_learning" % name, dat=d,
+                  ttl="Learning curves, %s: %s (%d cycles of 5,000 trials)"
+                  % (esc(CASE_TITLE.get(case, case)), esc(name), len(log["cycle"])),
+                  paper_s=pp.get("plateau_s", ""), paper_c=pp.get("plateau_c", ""))
+
+
+def compare(p, runs):
+    """Case 1 and Case 2 (and any other case) on one axes: mean and min-max over seeds."""
+    groups = {}
+    for r in runs:
+        if not os.path.exists(os.path.join(r, "log.csv")):
+            continue
+        groups.setdefault(run_case(r)[0], {})[os.path.realpath(r)] = r
+    if not groups:
+        print("figures: no runs for the Case 1 / Case 2 comparison: skipped")
+        return None
+    files, titles = [], []
+    for case in sorted(groups):
+        logs = [rlarm_io.read_log(os.path.join(r, "log.csv")) for r in groups[case].values()]
+        n = min(len(l["cycle"]) for l in logs)
+        S = np.array([l["successes"][:n] for l in logs], dtype=float)
+        C = np.array([l["collisions"][:n] for l in logs], dtype=float)
+        T = np.array([l["steps"][:n] / 70.0 for l in logs], dtype=float)
+        d = p.path("compare_%s.dat" % case)
+        write_table(d, ("cycle", "succ_mean", "succ_min", "succ_max", "coll_mean", "coll_min",
+                        "coll_max", "steps70_mean"),
+                    (np.arange(1, n + 1), S.mean(0), S.min(0), S.max(0), C.mean(0), C.min(0),
+                     C.max(0), T.mean(0)))
+        files.append(d)
+        k = len(logs)
+        titles.append("%s%s" % (CASE_TITLE.get(case, case),
+                                "" if k == 1 else " (%d seeds: mean, band min-max)" % k))
+    return p.plot("compare", "learning_compare", files=" ".join(files),
+                  names="|".join(esc(t) for t in titles),
+                  ttl="Learning curves: Case 1 and Case 2 (successes solid, collisions dashed, "
+                  "steps/70 dotted)")
+
+
+# ---- surfaces ------------------------------------------------------------------------
+def nice_step(lo, hi, n=8):
+    span = max(hi - lo, 1e-9) / n
+    mag = 10 ** math.floor(math.log10(span))
+    for m in (1, 2, 2.5, 5, 10):
+        if m * mag >= span:
+            return m * mag
+    return 10 * mag
+
+
+def surfaces(p, name, case, tables, scn):
+    t1 = np.linspace(scn.th_min[0], scn.th_max[0], SURF_N)
+    t2 = np.linspace(scn.th_min[1], scn.th_max[1], SURF_N)
+    T1, T2 = np.meshgrid(t1, t2, indexing="ij")
+    x = np.stack([T1, np.full_like(T1, SURF_RATE), T2, np.full_like(T1, SURF_RATE)], axis=-1)
+    out = tables.read(x).astype(float)
+    blocked = rlarm_geom.arm_collides(scn, T1, T2)
+    d = p.path("%s_surface.dat" % name)
+    with open(d, "w") as fh:
+        fh.write("# theta1 theta2 V mu1 mu2 sigma1 sigma2 blocked  (th1dot = th2dot = %g rad/s)\n"
+                 % SURF_RATE)
+        for i in range(SURF_N):
+            for j in range(SURF_N):
+                fh.write("%.5f %.5f %.5g %.5g %.5g %.5g %.5g %d\n"
+                         % ((t1[i], t2[j]) + tuple(out[i, j]) + (blocked[i, j],)))
+            fh.write("\n")
+    ik = scn.ik()
+    ikd = p.path("%s_ik.dat" % name)
+    with open(ikd, "w") as fh:
+        fh.write("# theta1 theta2 label: the two IK solutions of D\n")
+        for k, (a, b) in enumerate(ik, 1):
+            fh.write("%.4f %.4f \"IK (%d)\"\n" % (a, b, k))
+    free = ~blocked
+    V = out[..., 0]
+    for k, (a, b) in enumerate(ik, 1):
+        v = tables.read(np.array([a, SURF_RATE, b, SURF_RATE]))[0]
+        print("figures: %s: V at IK (%d) (%.3f, %.3f) = %.2f" % (name, k, a, b, v))
+    i, j = np.unravel_index(np.argmax(np.where(free, V, -np.inf)), V.shape)
+    print("figures: %s: V's maximum over free configurations: %.2f at (%.3f, %.3f)"
+          % (name, V[i, j], t1[i], t2[j]))
+    label = "%s: %s" % (esc(CASE_TITLE.get(case, case)), esc(name))
+    made = []
+    vf = V[free] if free.any() else V.ravel()
+    lo, hi = float(vf.min()), float(vf.max())
+    st = nice_step(lo, hi)
+    made.append(p.plot("surface", "%s_V" % name, dat=d, ik=ikd, cols="3",
+                       names="V(x), expected return",
+                       ttl="Evaluation function V(x) over (θ_1, θ_2) at dθ_1/dt = dθ_2/dt = %g rad/s, %s" % (SURF_RATE, label),
+                       pal="seq", cb="%g:%g" % (lo, hi), cstep="%g" % st, clev="%g,%g,%g" % (
+                           math.floor(lo / st) * st, st, hi), unit=""))
+    m = max(1e-6, float(np.abs(out[..., 1:3][free]).max()) if free.any() else 1.0)
+    st = nice_step(-m, m)
+    made.append(p.plot("surface", "%s_mu" % name, dat=d, ik=ikd, cols="4 5",
+                       names="μ_1(x), mean torque of joint 1 (Nm)|μ_2(x), mean torque of joint 2 (Nm)",
+                       ttl="Policy means μ_1, μ_2 over (θ_1, θ_2) at dθ_1/dt = dθ_2/dt = %g rad/s, %s"
+                       % (SURF_RATE, label), pal="div", cb="%g:%g" % (-m, m),
+                       cstep="%g" % st, clev="%g,%g,%g" % (-math.floor(m / st) * st, st, m), unit="Nm"))
+    smin = float(tables.sigma_min) if np.isfinite(tables.sigma_min) else float(out[..., 3:5].min())
+    smax = float(tables.sigma_max) if np.isfinite(tables.sigma_max) else float(out[..., 3:5].max())
+    if smax <= smin:
+        smax = smin + 1
+    st = nice_step(smin, smax)
+    made.append(p.plot("surface", "%s_sigma" % name, dat=d, ik=ikd, cols="6 7",
+                       names="σ_1(x), torque std of joint 1 (Nm)|σ_2(x), torque std of joint 2 (Nm)",
+                       ttl="Policy standard deviations σ_1, σ_2 over (θ_1, θ_2) at dθ_1/dt = dθ_2/dt = %g "
+                       "rad/s, %s" % (SURF_RATE, label), pal="seq", cb="%g:%g" % (smin, smax),
+                       cstep="%g" % st, clev="%g,%g,%g" % (smin, st, smax), unit="Nm"))
+    return made
+
+
+# ---- workspace and traces ------------------------------------------------------------
+def scene(p, scn):
+    """A gnuplot include drawing the scenario: obstacles, wedge, destination, reach."""
+    g = p.path("scene.gp")
+    colours = ("#e08080", "#8c8ce0", "#80c080", "#d0b060", "#60b0c0", "#c080c0", "#a0a0a0",
+               "#b0c060")
+    with open(g, "w") as fh:
+        fh.write("# the scenario: %s\n" % scn.source)
+        for k, (lab, (x0, y0, x1, y1)) in enumerate(scn.obstacles):
+            fh.write("set object %d rect from %g,%g to %g,%g fc rgb '%s' fs solid 0.85 border lc "
+                     "rgb '#404040' behind\n" % (k + 1, x0, y0, x1, y1, colours[k % 8]))
+            fh.write("set label %d '%s' at %g,%g center front font ',13'\n"
+                     % (k + 1, lab, (x0 + x1) / 2, (y0 + y1) / 2))
+        r = 0.30
+        a, b = scn.th_min[0], scn.th_max[0]   # link 1 may not point within the wedge
+        pts = [(0, 0)] + [(r * math.sin(t), -r * math.cos(t))
+                          for t in np.linspace(b - 2 * math.pi, a, 13)] + [(0, 0)]
+        fh.write("set object 20 polygon from %s fc rgb '#c8c8c8' fs pattern 4 border lc rgb "
+                 "'#808080' behind\n" % " to ".join("%g,%g" % q for q in pts))
+        fh.write("set label 20 'joint-1 limit' at 0,-0.33 center front textcolor rgb '#606060'\n")
+        fh.write("set object 21 circle at %g,%g size %g fs empty border lc rgb '#000000' dt 2 "
+                 "lw 1.5 front\n" % (scn.dest + (scn.tol,)))
+        fh.write("set label 21 'D' at %g,%g left front font ',12'\n"
+                 % (scn.dest[0] + scn.tol + 0.01, scn.dest[1] + 0.01))
+        fh.write("set object 22 circle at 0,0 size %g fs empty border lc rgb '#c0c0c0' behind\n"
+                 % (rlarm_geom.L1 + rlarm_geom.L2))
+    return g
+
+
+def describe_start(tr):
+    ex, ey, tx, ty = (tr[c][0] for c in ("elbow_x", "elbow_y", "tip_x", "tip_y"))
+    return "tip (%.2f, %.2f) m" % (tx, ty)
+
+
+def motion(p, run, name, case, start, tr, scn, scene_gp):
+    n = len(tr["step"]) - 1
+    ev = rlarm_io.trace_outcome(tr)
+    arm = p.path("%s_arm_%s.dat" % (name, start))
+    with open(arm, "w") as fh:
+        fh.write("# x y step: the arm (shoulder, elbow, tip) at every step, one block each\n")
+        for k in range(n + 1):
+            fh.write("0 0 %d\n%.5f %.5f %d\n%.5f %.5f %d\n\n" % (
+                k, tr["elbow_x"][k], tr["elbow_y"][k], k, tr["tip_x"][k], tr["tip_y"][k], k))
+    tip = write_table(p.path("%s_tip_%s.dat" % (name, start)), ("tip_x", "tip_y", "step"),
+                      (tr["tip_x"], tr["tip_y"], tr["step"]))
+    ends = p.path("%s_ends_%s.dat" % (name, start))
+    with open(ends, "w") as fh:
+        for k in (0, n):
+            fh.write("0 0\n%.5f %.5f\n%.5f %.5f\n\n\n" % (tr["elbow_x"][k], tr["elbow_y"][k],
+                                                         tr["tip_x"][k], tr["tip_y"][k]))
+    paper = ""
+    if case == "case2" and start in ("motion1", "motion2"):
+        paper = " (paper's Motion %s: %d steps)" % (start[-1], PAPER["case2"][start])
+    where = {"motion1": "start between B and C, top right",
+             "motion2": "start below C, on the right"}.get(start, "start %s" % describe_start(tr))
+    what = "%s after %d steps" % (ev if ev != "none" else "still going", n)
+    ttl = ("%s, %s: %s; %s%s" % (esc(name), esc(start), esc(where), what, paper))
+    made = [p.plot("workspace", "%s_workspace_%s" % (name, start), arm=arm, tip=tip, ends=ends,
+                   scene=scene_gp, nsteps=str(n), event=ev,
+                   ttl="Workspace: " + ttl,
+                   start="θ_1 = %.2f, θ_2 = %.2f rad" % (tr["theta1"][0], tr["theta2"][0]))]
+    tdat = write_table(p.path("%s_trace_%s.dat" % (name, start)),
+                       ("step", "theta1", "theta2", "theta1dot", "theta2dot", "tau1", "tau2", "V"),
+                       (tr["step"], tr["theta1"], tr["theta2"], tr["theta1dot"], tr["theta2dot"],
+                        tr["tau1"], tr["tau2"], tr["V"]))
+    # torques: applied from row k over step k -> k+1; the last row acts no more
+    k = np.arange(n + 1)
+    t1 = np.append(tr["tau1"][:n], tr["tau1"][n - 1] if n else 0)
+    t2 = np.append(tr["tau2"][:n], tr["tau2"][n - 1] if n else 0)
+    taud = write_table(p.path("%s_torque_%s.dat" % (name, start)), ("step", "tau1", "tau2"),
+                       (k, t1, t2))
+    made.append(p.plot("trace", "%s_trace_%s" % (name, start), dat=tdat, tau=taud,
+                       nsteps=str(n), ttl="Motion " + ttl))
+    return made
+
+
+# ---- configuration space -------------------------------------------------------------
+def get_cspace(rlarm, scenario, scn):
+    if rlarm and os.path.exists(rlarm):
+        cmd = [rlarm, "cspace"] + (["--scenario", scenario] if scenario else [])
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode == 0 and r.stdout.strip():
+            d = rlarm_io.read_cspace("%s cspace" % rlarm, lines=r.stdout.splitlines())
+            return rlarm_io.cspace_grid(d) + ("`%s cspace`" % os.path.basename(rlarm),)
+        print("figures: `%s` failed (%s): using the numpy cspace"
+              % (" ".join(cmd), (r.stderr.strip().splitlines() or ["no output"])[-1]))
+    else:
+        print("figures: no %s: using the numpy cspace (tools/rlarm_geom.py)" % rlarm)
+    return rlarm_geom.cspace_numpy(scn) + ("numpy cspace",)
+
+
+def cspace(p, name, case, grid, ev, scn):
+    t1, t2, lab, source = grid
+    d = p.path("cspace.dat")
+    colour = {0: (150, 150, 150), 1: (245, 183, 177), 2: (255, 255, 255)}
+    with open(d, "w") as fh:
+        fh.write("# theta1 theta2 r g b: blocked grey, trapped pink, reachable white (%s)\n"
+                 % source)
+        for i in range(len(t1)):
+            for j in range(len(t2)):
+                fh.write("%.5f %.5f %d %d %d\n" % ((t1[i], t2[j]) + colour[int(lab[i, j])]))
+            fh.write("\n")
+    files = {}
+    counts = {}
+    for o in OUTCOME_STYLE:
+        sel = ev["outcome"] == o if ev is not None else np.zeros(0, dtype=bool)
+        files[o] = write_table(p.path("%s_eval_%s.dat" % (name, o)), ("theta1", "theta2", "start"),
+                               (ev["theta1"][sel], ev["theta2"][sel], ev["start"][sel])
+                               if ev is not None else ([], [], []))
+        counts[o] = int(sel.sum())
+    ikd = p.path("%s_ik.dat" % name)
+    with open(ikd, "w") as fh:
+        for k, (a, b) in enumerate(scn.ik(), 1):
+            fh.write("%.4f %.4f \"IK (%d)\"\n" % (a, b, k))
+    motions = p.path("%s_motions.dat" % name)
+    with open(motions, "w") as fh:
+        if ev is not None:
+            for i in np.nonzero(np.char.startswith(ev["start"], "motion"))[0]:
+                fh.write("%.4f %.4f %s\n" % (ev["theta1"][i], ev["theta2"][i], ev["start"][i]))
+    nfree = int((lab > 0).sum())
+    sub = ("%.0f%% of the joint box free, %.0f%% of it trapped (%s)"
+           % (100.0 * nfree / lab.size, 100.0 * (lab == 1).sum() / max(1, nfree), esc(source)))
+    tot = sum(counts.values())
+    return p.plot("cspace", "%s_cspace" % name, dat=d, ik=ikd, motions=motions,
+                  succ=files["success"], coll=files["collision"], tout=files["timeout"],
+                  nsucc="success (%d)" % counts["success"],
+                  ncoll="collision (%d)" % counts["collision"],
+                  ntout="timeout (%d)" % counts["timeout"],
+                  ttl="Configuration space and evaluation outcomes, %s: %s (%d starts)"
+                  % (esc(CASE_TITLE.get(case, case)), esc(name), tot), sub=sub)
+
+
+# ---- table size ----------------------------------------------------------------------
+def tablesize(p, csv):
+    if not csv or not os.path.exists(csv):
+        print("figures: no %s (the firmware table-size study): tablesize figure skipped" % csv)
+        return None
+    d = rlarm_io.read_tablesize(csv)
+    fmts = sorted(set(d["format"].tolist()))
+    files = []
+    for f in fmts:
+        sel = d["format"] == f
+        order = np.argsort(d["flash_bytes"][sel])
+        files.append(write_table(
+            p.path("tablesize_%s.dat" % f), ("flash_bytes", "success_pct", "collision_pct",
+                                            "size_cells"),
+            (d["flash_bytes"][sel][order],
+             100.0 * d["successes"][sel][order] / d["starts"][sel][order],
+             100.0 * d["collisions"][sel][order] / d["starts"][sel][order],
+             d["size_cells"][sel][order])))
+    return p.plot("tablesize", "tablesize", files=" ".join(files),
+                  names="|".join(esc(f) for f in fmts),
+                  ttl="Evaluation success rate against table size in flash")
+
+
+# ---- main ----------------------------------------------------------------------------
+MAIN = (("learning_compare", "learning_compare"), ("{run}_learning", "learning"),
+        ("{run}_V", "V"), ("{run}_mu", "mu"), ("{run}_sigma", "sigma"),
+        ("{run}_workspace_motion1", "workspace_motion1"),
+        ("{run}_workspace_motion2", "workspace_motion2"),
+        ("{run}_trace_motion1", "trace_motion1"), ("{run}_trace_motion2", "trace_motion2"),
+        ("{run}_cspace", "cspace"), ("tablesize", "tablesize"))
+
+
+def draw_run(p, run, scn, args):
+    name = os.path.basename(os.path.realpath(run).rstrip("/"))
+    case = run_case(run)[0]
+    made = []
+    log = rlarm_io.read_log(os.path.join(run, "log.csv"))
+    made.append(learning(p, run, name, case, log))
+    tb = os.path.join(run, "tables.bin")
+    if os.path.exists(tb):
+        t = rlarm_tables.Tables.load(tb)
+        print("figures: %s" % t.describe())
+        made += surfaces(p, name, case, t, scn)
+    else:
+        print("figures: no %s: surfaces skipped" % tb)
+    ev_path = os.path.join(run, "eval.csv")
+    ev = rlarm_io.read_eval(ev_path) if os.path.exists(ev_path) else None
+    if ev is None:
+        print("figures: no %s: evaluation starts not marked" % ev_path)
+    made.append(cspace(p, name, case, get_cspace(args.rlarm, args.scenario, scn), ev, scn))
+    scene_gp = scene(p, scn)
+    traces = sorted(f for f in os.listdir(run) if f.startswith("trace_") and f.endswith(".csv"))
+    if not traces:
+        print("figures: no trace_*.csv in %s: motion figures skipped" % run)
+    for f in traces:
+        start = f[len("trace_"):-len(".csv")]
+        made += motion(p, run, name, case, start, rlarm_io.read_trace(os.path.join(run, f)),
+                       scn, scene_gp)
+    return name, made
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--run", action="append", default=[], help="run folder (repeatable); "
+                    "the first is the main one (README)")
+    ap.add_argument("--compare", nargs="*", default=[], metavar="RUN",
+                    help="runs for the Case 1 / Case 2 overlay")
+    ap.add_argument("--tablesize", default="runs/tablesize/tablesize.csv")
+    ap.add_argument("--out", default="runs/figures")
+    ap.add_argument("--rlarm", default="build/rlarm", help="for `rlarm cspace`")
+    ap.add_argument("--scenario", default=None, help="scenario file the runs used")
+    ap.add_argument("--format", choices=("png", "svg"), default="png")
+    ap.add_argument("--gnuplot", default="gnuplot")
+    ap.add_argument("--copy-main", metavar="DIR", help="copy the main figures of the last "
+                    "drawing into DIR, and draw nothing")
+    args = ap.parse_args(argv)
+
+    manifest = os.path.join(args.out, "main.txt")
+    if args.copy_main:
+        if not os.path.exists(manifest):
+            raise SystemExit("figures: no %s: run make figures first" % manifest)
+        os.makedirs(args.copy_main, exist_ok=True)
+        with open(manifest) as fh:
+            for line in fh:
+                src, dst = line.split()
+                shutil.copyfile(src, os.path.join(args.copy_main, dst))
+                print("figures: %s -> %s" % (src, os.path.join(args.copy_main, dst)))
+        return 0
+
+    scn = rlarm_geom.Scenario.load(args.scenario) if args.scenario else rlarm_geom.Scenario()
+    p = Plotter(args.out, args.format, args.gnuplot)
+    try:
+        names = []
+        for run in args.run:
+            if not os.path.exists(os.path.join(run, "log.csv")):
+                raise SystemExit("figures: %s has no log.csv (make train first)" % run)
+            names.append(draw_run(p, run, scn, args)[0])
+        if args.compare:
+            compare(p, args.compare)
+        tablesize(p, args.tablesize)
+    except (rlarm_io.FormatError, rlarm_tables.TablesError) as e:
+        raise SystemExit("figures: %s" % e)
+    if names:
+        with open(manifest, "w") as fh:
+            for pattern, stable in MAIN:
+                src = os.path.join(args.out, "%s.%s" % (pattern.format(run=names[0]), args.format))
+                if src in p.made:
+                    fh.write("%s %s.%s\n" % (src, stable, args.format))
+    print("figures: %d figures in %s" % (len(p.made), args.out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
