@@ -116,10 +116,15 @@ def compare(p, runs):
     if not groups:
         print("figures: no runs for the Case 1 / Case 2 comparison: skipped")
         return None
-    files, titles = [], []
+    files, titles, runs_text = [], [], []
     for case in sorted(groups):
-        logs = [rlarm_io.read_log(os.path.join(r, "log.csv")) for r in groups[case].values()]
-        n = min(len(l["cycle"]) for l in logs)
+        logs = [(r, rlarm_io.read_log(os.path.join(r, "log.csv"))) for r in groups[case].values()]
+        n = max(len(l["cycle"]) for _, l in logs)
+        for r, l in logs:
+            if len(l["cycle"]) < n:
+                print("figures: %s has %d cycles, its case %d: left out of the overlay "
+                      "(still training?)" % (r, len(l["cycle"]), n))
+        logs = [l for _, l in logs if len(l["cycle"]) == n]
         S = np.array([l["successes"][:n] for l in logs], dtype=float)
         C = np.array([l["collisions"][:n] for l in logs], dtype=float)
         T = np.array([l["steps"][:n] / 70.0 for l in logs], dtype=float)
@@ -130,16 +135,17 @@ def compare(p, runs):
                      C.max(0), T.mean(0)))
         files.append(d)
         k = len(logs)
-        titles.append("%s%s" % (CASE_TITLE.get(case, case),
-                                "" if k == 1 else " (%d seeds: mean, band min-max)" % k))
+        titles.append(CASE_TITLE.get(case, case))
+        runs_text.append("%s: %s" % (case, "1 run" if k == 1 else
+                                     "mean of %d seeds, band = min-max" % k))
     return p.plot("compare", "learning_compare", files=" ".join(files),
                   names="|".join(esc(t) for t in titles),
                   ttl="Learning curves: Case 1 and Case 2 (successes solid, collisions dashed, "
-                  "steps/70 dotted)")
+                  "steps/70 dotted)", sub=esc("; ".join(runs_text)))
 
 
 # ---- surfaces ------------------------------------------------------------------------
-def nice_step(lo, hi, n=8):
+def nice_step(lo, hi, n=12):
     span = max(hi - lo, 1e-9) / n
     mag = 10 ** math.floor(math.log10(span))
     for m in (1, 2, 2.5, 5, 10):
@@ -280,7 +286,8 @@ def motion(p, run, name, case, start, tr, scn, scene_gp):
     taud = write_table(p.path("%s_torque_%s.dat" % (name, start)), ("step", "tau1", "tau2"),
                        (k, t1, t2))
     made.append(p.plot("trace", "%s_trace_%s" % (name, start), dat=tdat, tau=taud,
-                       nsteps=str(n), ttl="Motion " + ttl))
+                       nsteps=str(n), dt="%g" % (tr["t"][1] - tr["t"][0] if n else 0.02),
+                       ttl="Motion " + ttl))
     return made
 
 
@@ -314,10 +321,11 @@ def cspace(p, name, case, grid, ev, scn):
     counts = {}
     for o in OUTCOME_STYLE:
         sel = ev["outcome"] == o if ev is not None else np.zeros(0, dtype=bool)
+        counts[o] = int(sel.sum())
+        # an outcome nobody had gets a point outside the plot, so that its key entry shows
         files[o] = write_table(p.path("%s_eval_%s.dat" % (name, o)), ("theta1", "theta2", "start"),
                                (ev["theta1"][sel], ev["theta2"][sel], ev["start"][sel])
-                               if ev is not None else ([], [], []))
-        counts[o] = int(sel.sum())
+                               if counts[o] else ([-100.0], [-100.0], ["none"]))
     ikd = p.path("%s_ik.dat" % name)
     with open(ikd, "w") as fh:
         for k, (a, b) in enumerate(scn.ik(), 1):

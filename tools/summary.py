@@ -180,7 +180,8 @@ def eval_table(groups, spread):
             es = [r["eval"] for r in rr]
             agg = label == case and len(runs) > 1
             out.append("| %s | %d | %s / %s | %s | %s | %s | %s | %s | %s | %s |" % (
-                "**%s**" % label if agg else label, len(es),
+                ("**%s** (%s)" % (label, "mean ± std" if spread == "std" else "mean [min-max]"))
+                if agg else label, len(es),
                 aggregate([e["n_reach"] for e in es], spread),
                 aggregate([e["n_all"] for e in es], spread),
                 aggregate([e["success_reach"] for e in es], spread, "%.1f"),
@@ -196,8 +197,9 @@ def eval_table(groups, spread):
         if p:
             m1 = "success, %d steps" % p["motion1"] if p["motion1"] else "-"
             m2 = "success, %d steps" % p["motion2"] if p["motion2"] else "-"
-            out.append("| paper %s | - | - | - | - | - | - | \"very high\" (Section 9.3) | %s | %s |"
-                       % (case, m1, m2))
+            speed = "\"very high\" (Section 9.3)" if case == "case2" else "-"
+            out.append("| paper %s | - | - | - | - | - | - | %s | %s | %s |"
+                       % (case, speed, m1, m2))
     return out if any_eval else []
 
 
@@ -220,8 +222,16 @@ def summarize(paths, spread="std"):
     lines += training_table(order, spread)
     ev = eval_table(order, spread)
     if ev:
-        lines += ["", "Evaluation (rates in %% of starts, motion* starts excluded from rates)", ""]
+        lines += ["", "Evaluation (rates in % of starts; the motion* starts are left out of the rates)", ""]
         lines += ev
+    for case, rs in order:
+        cyc = sorted(set(r["curve"]["cycles"] for r in rs))
+        if len(cyc) > 1:
+            lines += ["", "Note: the %s runs have different numbers of cycles (%s): one may still "
+                      "be training; its mean mixes unequal runs." % (case, ", ".join(map(str, cyc)))]
+        noeval = [r["name"] for r in rs if r["eval"] is None]
+        if noeval:
+            lines += ["", "Note: no eval.csv in %s." % ", ".join(noeval)]
     if "case1" in groups and "case2" in groups:
         a = np.mean([r["curve"]["plateau_s"] for r in groups["case1"]])
         b = np.mean([r["curve"]["plateau_s"] for r in groups["case2"]])

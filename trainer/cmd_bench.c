@@ -1,6 +1,12 @@
-/* cmd_bench.c - `rlarm bench`: throughput of the whole training loop, and of its
- * simulation and learning parts alone. Medians over repetitions (shared machines
- * are noisy); nothing here is a test. */
+/* cmd_bench.c - `rlarm bench`: throughput of the whole Case 2 training loop, and
+ * the exact share of its simulation. Medians over repetitions (shared machines are
+ * noisy); nothing here is a test.
+ *
+ * The split: after a warm-up of training, the same cycles are run twice from the
+ * same saved state, once plain (timed) and once recording every arm_step call
+ * (state in, torques); the recorded calls are then replayed alone (timed). The
+ * replay is the simulation of exactly those cycles; the rest is learning and
+ * bookkeeping. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,9 +17,29 @@
 
 #define CMD "bench"
 #define REPS 5
-#define LEARN_STATES 65536
+#define MAX_REC (1u << 22)
+
+typedef struct {
+    arm_state_t st; /* state before the step */
+    double tau[2];  /* torques asked for */
+} rec_t;
 
 static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
+static float saved[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
+static rec_t *rec;
+static size_t n_rec;
+
+static void recording_step(const scenario_t *s, arm_state_t *st, const double tau[2],
+                           int free_arm, rl_event_t *ev)
+{
+    if (n_rec < MAX_REC) {
+        rec[n_rec].st = *st;
+        rec[n_rec].tau[0] = tau[0];
+        rec[n_rec].tau[1] = tau[1];
+        n_rec++;
+    }
+    arm_step(s, st, tau, free_arm, ev);
+}
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -27,108 +53,100 @@ static double median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/* Training from scratch: `cycles` cycles of `trials`, steps per second. */
-static double bench_train(const scenario_t *s, const preset_t *p, long cycles, long trials)
+/* Seconds to run `cycles` cycles; adds the steps taken to *steps. */
+static double timed_cycles(trainer_t *t, long cycles, uint64_t *steps)
 {
-    static trainer_t t;
     train_stats_t st;
     memset(&st, 0, sizeof st);
-    trainer_init(&t, s, p, weights, 1, 1);
     const double t0 = progress_now();
     for (long c = 0; c < cycles; c++)
-        trainer_cycle(&t, (uint32_t)trials, &st);
-    return (double)st.steps / (progress_now() - t0);
+        trainer_cycle(t, 5000u, &st);
+    *steps += st.steps;
+    return progress_now() - t0;
 }
 
-/* The simulation alone, on trials like training's: random starts, Gaussian torques
- * of sigma 10 Nm, up to max_steps; also records states for bench_learn. */
-static double bench_sim(const scenario_t *s, long steps, float (*x)[RLARM_INPUTS])
+static double replay(const scenario_t *s)
 {
-    prng_t g;
-    prng_seed(&g, 2, 54);
-    long n = 0;
+    volatile double sink = 0.0; /* keeps the replay from being optimized away */
     const double t0 = progress_now();
-    while (n < steps) {
-        arm_state_t a;
-        trainer_random_start(s, &g, &a);
-        for (int k = 0; k < s->max_steps && n < steps; k++, n++) {
-            const double tau[2] = {10.0 * (double)prng_gauss(&g), 10.0 * (double)prng_gauss(&g)};
-            rl_event_t ev;
-            arm_step(s, &a, tau, 0, &ev);
-            if (x)
-                trainer_input(&a, x[n % LEARN_STATES]);
-            if (reward_terminal(ev.kind))
-                break;
-        }
+    for (size_t i = 0; i < n_rec; i++) {
+        arm_state_t st = rec[i].st;
+        rl_event_t ev;
+        arm_step(s, &st, rec[i].tau, 0, &ev);
+        sink += st.th[0];
     }
-    return (double)n / (progress_now() - t0);
-}
-
-/* The learner alone: tiles, read, act, TD error and update over recorded states. */
-static double bench_learn(const preset_t *p, long steps, float (*x)[RLARM_INPUTS])
-{
-    static learner_t l;
-    prng_t g;
-    prng_seed(&g, 3, 54);
-    learner_init(&l, &p->params, weights, p->layout.size, 1);
-    uint32_t tiles[RLARM_CMAC_K], next[RLARM_CMAC_K];
-    float out[RLARM_FUNCS], nout[RLARM_FUNCS];
-    cmac_tiles(&p->layout, x[0], tiles);
-    cmac_read(weights, tiles, out);
-    const double t0 = progress_now();
-    for (long n = 1; n <= steps; n++) {
-        float tau[RLARM_JOINTS], e[2 * RLARM_JOINTS];
-        learner_act(out, &g, tau, e);
-        cmac_tiles(&p->layout, x[n % LEARN_STATES], next);
-        cmac_read(weights, next, nout);
-        learner_update(&l, tiles, e, learner_td_error(&l, 0.0f, out[0], nout[0], 0));
-        if (n % 20 == 0)
-            learner_reset(&l);
-        memcpy(tiles, next, sizeof tiles);
-        cmac_read(weights, tiles, out);
-    }
-    return (double)steps / (progress_now() - t0);
+    (void)sink;
+    return progress_now() - t0;
 }
 
 int cmd_bench(int argc, char **argv)
 {
-    long cycles = 5, trials = 5000;
+    long warm = 30, cycles = 10;
     for (int i = 1; i < argc; i++) {
         const char *v;
         if (!strcmp(argv[i], "--help")) {
-            puts("usage: rlarm bench [--cycles N]\n"
-                 "Median over 5 repetitions of: case2 training from scratch for N cycles\n"
-                 "(default 5), the arm simulation alone and the learner alone.");
+            puts("usage: rlarm bench [--warmup N] [--cycles N]\n"
+                 "Case 2 training: N warm-up cycles (default 30, the plateau), then 5\n"
+                 "repetitions of N cycles (default 10) from the same state: training\n"
+                 "throughput, and the simulation's share from an exact replay.");
             return 0;
-        } else if (strcmp(argv[i], "--cycles")) {
-            return cli_error(CMD, "unknown option '%s' (see --help)", argv[i]);
-        } else if (!(v = cli_value(CMD, argc, argv, &i)) ||
-                   cli_long(CMD, "--cycles", v, 1, 1000, &cycles)) {
+        } else if (!(v = cli_value(CMD, argc, argv, &i))) {
             return EXIT_BADARG;
+        } else if (!strcmp(argv[i - 1], "--warmup")) {
+            if (cli_long(CMD, "--warmup", v, 0, 1000, &warm))
+                return EXIT_BADARG;
+        } else if (!strcmp(argv[i - 1], "--cycles")) {
+            if (cli_long(CMD, "--cycles", v, 1, 100, &cycles))
+                return EXIT_BADARG;
+        } else {
+            return cli_error(CMD, "unknown option '%s' (see --help)", argv[i - 1]);
         }
     }
     static scenario_t s;
     static preset_t p;
-    static float x[LEARN_STATES][RLARM_INPUTS];
+    static trainer_t t, t_saved;
     scn_default(&s);
     preset_get("case2", &s, 0, &p);
-    double tr[REPS], sim[REPS], learn[REPS];
-    const long n = 2000000;
+    rec = malloc(sizeof *rec * MAX_REC);
+    if (!rec)
+        return cli_error(CMD, "out of memory"), 1;
+    trainer_init(&t, &s, &p, weights, 1, 1);
+    uint64_t warm_steps = 0, steps = 0;
+    const double warm_s = timed_cycles(&t, warm, &warm_steps);
+    t_saved = t;
+    memcpy(saved, weights, sizeof(float) * cmac_weights(&p.layout));
+    double train_rate[REPS], sim_rate[REPS], sim_share[REPS];
     for (int r = 0; r < REPS; r++) {
         progress_show("bench: repetition %d/%d", r + 1, REPS);
-        tr[r] = bench_train(&s, &p, cycles, trials);
-        sim[r] = bench_sim(&s, n, x);
-        learn[r] = bench_learn(&p, n, x);
+        steps = 0;
+        t = t_saved;
+        memcpy(weights, saved, sizeof(float) * cmac_weights(&p.layout));
+        const double plain = timed_cycles(&t, cycles, &steps);
+        t = t_saved;
+        memcpy(weights, saved, sizeof(float) * cmac_weights(&p.layout));
+        t.step = recording_step;
+        n_rec = 0;
+        uint64_t ignored = 0;
+        (void)timed_cycles(&t, cycles, &ignored);
+        const double sim = replay(&s);
+        train_rate[r] = (double)steps / plain;
+        sim_rate[r] = (double)n_rec / sim;
+        sim_share[r] = sim / plain;
     }
     progress_done();
-    const double mt = median(tr, REPS), ms = median(sim, REPS), ml = median(learn, REPS);
-    printf("training loop (case2, %ld cycles from scratch): %.2f M steps/s  (median of %d; "
-           "target >= 2.0, aim 3.5)\n", cycles, mt * 1e-6, REPS);
-    printf("  simulation alone (arm_step + checks):        %.2f M steps/s  %.0f ns/step\n",
+    free(rec);
+    const double mt = median(train_rate, REPS), ms = median(sim_rate, REPS),
+                 share = median(sim_share, REPS);
+    printf("case2 training loop, %ld cycles after %ld warm-up cycles (%.1f steps/trial),\n"
+           "median of %d repetitions:\n", cycles, warm,
+           (double)steps / (double)(cycles * 5000), REPS);
+    printf("  whole loop (simulation, checks, CMAC, learning): %.2f M steps/s  %.0f ns/step"
+           "  (target >= 2.0, aim 3.5)\n", mt * 1e-6, 1e9 / mt);
+    printf("  simulation alone (arm_step replayed):            %.2f M steps/s  %.0f ns/step\n",
            ms * 1e-6, 1e9 / ms);
-    printf("  learner alone (tiles, read, act, update):    %.2f M steps/s  %.0f ns/step\n",
-           ml * 1e-6, 1e9 / ml);
-    printf("  split of a training step: simulation %.0f%%, learning %.0f%%, rest %.0f%%\n",
-           100.0 * mt / ms, 100.0 * mt / ml, 100.0 * (1.0 - mt / ms - mt / ml));
+    printf("  split: simulation %.0f%%, learning and the rest %.0f%%\n", 100.0 * share,
+           100.0 * (1.0 - share));
+    printf("  warm-up from scratch: %ld cycles, %.2f M steps/s\n", warm,
+           warm_s > 0 ? (double)warm_steps / warm_s * 1e-6 : 0.0);
     return 0;
 }

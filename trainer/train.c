@@ -41,6 +41,7 @@ int trainer_init(trainer_t *t, const scenario_t *s, const preset_t *p, float *w,
                  int init)
 {
     t->scn = s;
+    t->step = arm_step;
     t->layout = p->layout;
     t->w = w;
     prng_seed(&t->prng, seed, PRNG_STREAM);
@@ -92,7 +93,7 @@ rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st)
         learner_act(out, &t->prng, tau, e);
         const double torque[2] = {tau[0], tau[1]};
         rl_event_t ev;
-        arm_step(s, &arm, torque, 0, &ev);
+        t->step(s, &arm, torque, 0, &ev);
         const float r = reward_schedule(&ev);
         const int terminal = reward_terminal(ev.kind);
         float v_next = 0.0f;

@@ -32,10 +32,16 @@ typedef struct {
     double arrival_speed_sum;   /* sum over successes of |th1dot| + |th2dot|, rad/s */
 } train_stats_t;
 
+/* How the trainer moves the arm: arm_step, or a wrapper around it (the benchmark
+ * records the steps of training to replay the simulation alone). */
+typedef void (*trainer_step_fn)(const scenario_t *s, arm_state_t *st, const double tau[2],
+                                int free_arm, rl_event_t *ev);
+
 /* A trainer: scenario, CMAC, learner, generator. The weights are the caller's
  * (cmac_weights(layout) floats). */
 typedef struct {
     const scenario_t *scn;   /* the task */
+    trainer_step_fn step;    /* arm_step unless a benchmark wraps it */
     cmac_layout_t layout;    /* the CMAC */
     learner_t learner;       /* critic and actor on w */
     prng_t prng;             /* every random number of training comes from here */

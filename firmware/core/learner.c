@@ -131,7 +131,7 @@ void learner_update(learner_t *l, const uint32_t tiles[RLARM_CMAC_K],
                     const float e[2 * RLARM_JOINTS], float eps)
 {
     const uint32_t n = l->p.queue_len;
-    l->head = (l->head + 1u) % n;
+    l->head = l->head + 1u < n ? l->head + 1u : 0u;
     learner_visit_t *v = &l->queue[l->head];
     for (int k = 0; k < RLARM_CMAC_K; k++)
         v->tiles[k] = tiles[k] < l->size ? tiles[k] : l->size - 1u;
@@ -139,6 +139,10 @@ void learner_update(learner_t *l, const uint32_t tiles[RLARM_CMAC_K],
         v->e[i] = e[i];
     if (l->count < n)
         l->count++;
-    for (uint32_t j = 0; j < l->count; j++)
-        update_visit(l, &l->queue[(l->head + n - j) % n], eps, l->decay[j]);
+    /* newest first: slot head, head - 1, ... wrapping (no division on this hot path) */
+    uint32_t slot = l->head;
+    for (uint32_t j = 0; j < l->count; j++) {
+        update_visit(l, &l->queue[slot], eps, l->decay[j]);
+        slot = slot ? slot - 1u : n - 1u;
+    }
 }

@@ -10,12 +10,12 @@ n = words(files)
 cols = '#1f77b4 #d62728 #2ca02c #9467bd #8c564b #e377c2'
 set title ttl
 set logscale x 2
-set format x '%.0s %cB'
-set xlabel 'table size in flash (bytes, log scale)'
+set format x '%g'
+set xlabel 'table size in flash (KiB = 1,024 bytes, log scale)'
 set ylabel 'evaluation starts (%)'
 set yrange [0:100]
 set grid
 set key below horizontal
-plot for [i=1:n] word(files,i) u 1:2 w lp lw 2 pt 7 lc rgb word(cols,i) t value('name'.i).': success', \
-     for [i=1:n] word(files,i) u 1:3 w lp lw 1.2 dt 2 pt 6 lc rgb word(cols,i) t value('name'.i).': collision', \
-     for [i=1:n] word(files,i) u 1:2:(sprintf('%d cells', $4)) w labels offset 0,1 font ',9' tc rgb word(cols,i) notitle
+plot for [i=1:n] word(files,i) u ($1/1024.0):2 w lp lw 2 pt 7 lc rgb word(cols,i) t value('name'.i).': success', \
+     for [i=1:n] word(files,i) u ($1/1024.0):3 w lp lw 1.2 dt 2 pt 6 lc rgb word(cols,i) t value('name'.i).': collision', \
+     for [i=1:n] word(files,i) u ($1/1024.0):2:(sprintf('%d cells', $4)) w labels offset 0,1 font ',9' tc rgb word(cols,i) notitle

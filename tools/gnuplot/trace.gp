@@ -1,16 +1,19 @@
 # trace.gp - a traced motion against step: joint positions, velocities, torques
 # and V (the paper's Figures 13-16 and 18-21).
 # Variables: dat (step theta1 theta2 theta1dot theta2dot tau1 tau2 V), tau (step
-# tau1 tau2, the torque applied over the step that follows), nsteps, out, term, ttl.
+# tau1 tau2, the torque applied over the step that follows), nsteps, dt (control
+# interval, s, as text), out, term, ttl.
 if (!exists("term")) term = 'png'
 if (term eq 'svg') { set terminal svg size 1300,900 dynamic enhanced font 'DejaVu Sans,12' } \
 else { set terminal pngcairo size 1300,900 enhanced font 'DejaVu Sans,11' }
 set output out
 
 set grid
-set xlabel 'step (0.02 s each)'
+if (!exists('dt')) dt = '0.02'
+set xlabel 'step ('.dt.' s each)'
 set xrange [0:(nsteps > 0 ? nsteps : 1)]
-set key top left
+set key top left opaque
+set offsets 0, 0, graph 0.18, graph 0.04
 c1 = '#1f77b4'; c2 = '#d62728'
 set multiplot layout 2,2 title ttl
 
