@@ -158,6 +158,22 @@ START_TEST(test_ik_destination)
 }
 END_TEST
 
+START_TEST(test_at_dest_tolerance)
+{
+    scenario_t s;
+    const double th[2] = {3.5, 0.4};
+    double elbow[2], tip[2];
+    scn_default(&s);
+    arm_fk(th, elbow, tip);
+    s.dest[0] = tip[0] + 0.029; /* tol = 0.03 */
+    s.dest[1] = tip[1];
+    ck_assert(arm_at_dest(&s, th));
+    s.dest[0] = tip[0];
+    s.dest[1] = tip[1] - 0.031;
+    ck_assert(!arm_at_dest(&s, th));
+}
+END_TEST
+
 /* ---- collisions ---------------------------------------------------------------- */
 
 typedef struct {
@@ -363,6 +379,7 @@ Suite *arm_suite(void)
     TCase *kin = tcase_create("kinematics");
     tcase_add_test(kin, test_fk_frame);
     tcase_add_test(kin, test_ik_destination);
+    tcase_add_test(kin, test_at_dest_tolerance);
     suite_add_tcase(su, kin);
     TCase *col = tcase_create("collisions");
     tcase_add_loop_test(col, test_collides, 0, (int)(sizeof col_cases / sizeof col_cases[0]));

@@ -29,10 +29,13 @@ typedef struct {
 
 static void trig_of(const double th[2], arm_trig_t *t)
 {
-    t->s1 = sin(th[0]);
-    t->c1 = cos(th[0]);
-    t->s2 = sin(th[1]);
-    t->c2 = cos(th[1]);
+    /* locals first: t may alias th as far as the compiler knows, which would
+     * keep it from merging each sin/cos pair into one sincos call */
+    double a = th[0], b = th[1];
+    t->s1 = sin(a);
+    t->c1 = cos(a);
+    t->s2 = sin(b);
+    t->c2 = cos(b);
 }
 
 /* sin(theta1 - theta2) by the addition formula: no third sin call. */
@@ -294,14 +297,23 @@ static void finish(arm_state_t *st, const arm_state_t *x, const arm_state_t *las
     ev->thd[1] = (float)st->thd[1];
 }
 
-/* Checks needed between prev and cur so that no link point moves more than
- * check_step between two checks: the elbow moves at most l1 |dth1|, the tip at most
- * l1 |dth1| + l2 |dphi| (which bounds every point of both links). */
-static int n_checks(const scenario_t *s, const arm_state_t *prev, const arm_state_t *cur)
+/* How far any point of either link can move between configurations a and b and
+ * the configurations linearly interpolated between them: the elbow (and every
+ * point of link 1) at most l1 |dth1|, the tip (and every point of link 2) at most
+ * l1 |dth1| + l2 |dphi|, phi = th1 - th2. */
+static void motion_bounds(const arm_state_t *a, const arm_state_t *b, double *b_link1,
+                          double *b_link2)
 {
-    double d1 = cur->th[0] - prev->th[0];
-    double dphi = d1 - (cur->th[1] - prev->th[1]);
-    double bound = ARM_L1 * fabs(d1) + ARM_L2 * fabs(dphi);
+    double d1 = b->th[0] - a->th[0];
+    double dphi = d1 - (b->th[1] - a->th[1]);
+    *b_link1 = ARM_L1 * fabs(d1);
+    *b_link2 = *b_link1 + ARM_L2 * fabs(dphi);
+}
+
+/* Checks from prev (excluded) to cur (included) so that no link point moves more
+ * than check_step between two of them. */
+static int n_checks(const scenario_t *s, double bound)
+{
     if (bound <= s->check_step)
         return 1;
     if (!(bound < 1e5 * s->check_step))
@@ -309,13 +321,52 @@ static int n_checks(const scenario_t *s, const arm_state_t *prev, const arm_stat
     return (int)ceil(bound / s->check_step);
 }
 
-/* Checks the substep prev -> cur (cur's trig in *tc) at n evenly spaced points,
+/* Rectangle r grown by g on every side: holds every point within g of r. */
+static scn_rect_t grown(const scn_rect_t *r, double g)
+{
+    scn_rect_t q = {r->x0 - g, r->y0 - g, r->x1 + g, r->y1 + g};
+    return q;
+}
+
+/* 1 when no configuration after prev (trig tp) up to cur can hold an event, so the
+ * interpolated checks would all pass and can be skipped: a point that moves at
+ * most b can only enter an obstacle if it starts inside the obstacle grown by b,
+ * and the tip can only come within tol of D if it starts within tol + b. Joint
+ * limits: the joint box is convex, so cur inside it keeps every interpolated
+ * configuration inside. (A limit at cur must still be interpolated: the last
+ * free configuration before it is then just before cur.) */
+static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_trig_t *tp,
+                       double b1, double b2)
+{
+    static const double shoulder[2] = {0.0, 0.0};
+    double elbow[2], tip[2];
+    for (int j = 0; j < 2; j++)
+        if (!(cur->th[j] > s->th_min[j] && cur->th[j] < s->th_max[j]))
+            return 0;
+    fk_trig(tp, elbow, tip);
+    double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1], reach = s->tol + b2;
+    if (dx * dx + dy * dy <= reach * reach)
+        return 0;
+    for (int k = 0; k < s->n_obstacles; k++) {
+        scn_rect_t g1 = grown(&s->obs[k], b1), g2 = grown(&s->obs[k], b2);
+        if (seg_hits_rect(shoulder, elbow, &g1) || seg_hits_rect(elbow, tip, &g2))
+            return 0;
+    }
+    return 1;
+}
+
+/* Checks the substep prev -> cur (trig tp and tc) at evenly spaced points,
  * configurations and rates interpolated linearly, in time order. 1 when an event
  * ended the step (then *st and *ev are set), else 0. */
 static int check_substep(const scenario_t *s, const arm_state_t *prev, const arm_state_t *cur,
-                         const arm_trig_t *tc, arm_state_t *st, rl_event_t *ev)
+                         const arm_trig_t *tp, const arm_trig_t *tc, arm_state_t *st,
+                         rl_event_t *ev)
 {
-    int n = n_checks(s, prev, cur);
+    double b1, b2;
+    motion_bounds(prev, cur, &b1, &b2);
+    int n = n_checks(s, b2);
+    if (n > 1 && sweep_clear(s, cur, tp, b1, b2))
+        n = 1;
     arm_state_t last = *prev, x;
     int joint = 0;
     for (int i = 1; i < n; i++) {
@@ -357,7 +408,7 @@ void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int fre
     for (int k = 0; k < n_sub; k++) {
         arm_state_t prev = cur;
         rk4_trig(s->model, &cur, ts, s->substep, &t0, &t1);
-        if (!free_arm && check_substep(s, &prev, &cur, &t1, st, ev))
+        if (!free_arm && check_substep(s, &prev, &cur, &t0, &t1, st, ev))
             return;
         t0 = t1;
     }

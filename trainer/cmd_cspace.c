@@ -20,7 +20,7 @@ int cmd_cspace(int argc, char **argv)
                  "Prints i1,i2,theta1,theta2,label for the 240 x 240 grid over the joint box\n"
                  "(label 0 blocked, 1 free but trapped, 2 free and reachable).");
             return 0;
-        } else if (strcmp(argv[i], "--scenario")) {
+        } else if (strcmp(argv[i], "--scenario") != 0) {
             return cli_error(CMD, "unknown option '%s' (see --help)", argv[i]);
         } else if (!(v = cli_value(CMD, argc, argv, &i))) {
             return EXIT_BADARG;

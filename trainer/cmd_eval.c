@@ -81,6 +81,23 @@ static void print_tally(FILE *f, const char *what, const tally_t *t)
     fputc('\n', f);
 }
 
+/* The first 5 fields of a log row (cycle, successes, collisions, timeouts, steps):
+ * each a whole number, comma-terminated. 0, or -1 for a malformed row. */
+static int log_fields(const char *line, double v[5])
+{
+    const char *p = line;
+    for (int k = 0; k < 5; k++) {
+        char *end;
+        errno = 0;
+        const unsigned long long x = strtoull(p, &end, 10);
+        if (end == p || *end != ',' || errno != 0 || *p == '-')
+            return -1;
+        v[k] = (double)x;
+        p = end + 1;
+    }
+    return 0;
+}
+
 /* Training figures of DIR/log.csv beside the paper's (PAPER-NOTES). The plateau is
  * the mean over the last quarter of the cycles; it is "reached" at the first cycle
  * whose 5-cycle trailing mean of successes is within 5% of it. */
@@ -95,13 +112,12 @@ static void print_log_summary(FILE *f, const char *dir, const char *preset)
     int n = 0;
     if (fgets(line, sizeof line, in)) {
         while (n < 100000 && fgets(line, sizeof line, in)) {
-            unsigned c, s, k, to;
-            unsigned long long st;
-            if (sscanf(line, "%u,%u,%u,%u,%llu", &c, &s, &k, &to, &st) != 5)
+            double v[5];
+            if (log_fields(line, v) != 0)
                 break;
-            succ[n] = s;
-            coll[n] = k;
-            steps[n] = (double)st;
+            succ[n] = v[1];
+            coll[n] = v[2];
+            steps[n] = v[4];
             n++;
         }
     }
@@ -179,6 +195,8 @@ int cmd_eval(int argc, char **argv)
         } else if (!strcmp(a, "--tables")) {
             tables = v;
         } else if (!strcmp(a, "--out")) {
+            if (strlen(v) == 0 || strlen(v) > 1000)
+                return cli_error(CMD, "--out: a folder name of 1 to 1000 characters");
             out = v;
         } else if (!strcmp(a, "--trace")) {
             trace = v;

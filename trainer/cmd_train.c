@@ -70,7 +70,7 @@ static int parse(int argc, char **argv, train_opts_t *o)
         } else if (!(v = cli_value(CMD, argc, argv, &i))) {
             return -1;
         } else if (!strcmp(a, "--preset")) {
-            if (strcmp(v, "case1") && strcmp(v, "case2"))
+            if (strcmp(v, "case1") != 0 && strcmp(v, "case2") != 0)
                 return cli_error(CMD, "--preset: '%s' is not one of case1, case2", v), -1;
             o->preset = v;
         } else if (!strcmp(a, "--seed")) {
@@ -89,11 +89,13 @@ static int parse(int argc, char **argv, train_opts_t *o)
             if (cli_long(CMD, "--size", v, 64, RLARM_CMAC_CAPACITY, &o->size))
                 return -1;
         } else if (!strcmp(a, "--out")) {
+            if (strlen(v) == 0 || strlen(v) > 1000)
+                return cli_error(CMD, "--out: a folder name of 1 to 1000 characters"), -1;
             o->out = v;
         } else if (!strcmp(a, "--scenario")) {
             o->scenario = v;
         } else if (!strcmp(a, "--model")) {
-            if (strcmp(v, "paper") && strcmp(v, "rigid"))
+            if (strcmp(v, "paper") != 0 && strcmp(v, "rigid") != 0)
                 return cli_error(CMD, "--model: '%s' is not one of paper, rigid", v), -1;
             o->model = v;
         } else if (!strcmp(a, "--sigma-min")) {
@@ -237,6 +239,9 @@ static int setup_new(run_t *r)
     return 0;
 }
 
+/* The checkpoint decides the model (a --model that disagrees is an error), the
+ * preset, layout, learning constants, seed and generator; nothing is written
+ * before every check passed. */
 static int setup_resume(run_t *r, uint32_t *done)
 {
     char err[512];
@@ -245,7 +250,11 @@ static int setup_resume(run_t *r, uint32_t *done)
                  sizeof err) != 0)
         return cli_error(CMD, "%s", err), -1;
     if (m.kind != TBL_KIND_CHECKPOINT)
-        return cli_error(CMD, "%s: not a checkpoint", r->ckpt_path), -1;
+        return cli_error(CMD, "%s: not a checkpoint (a tables file?)", r->ckpt_path), -1;
+    if (r->o.model && (uint32_t)r->scn.model != m.model)
+        return cli_error(CMD, "--model: the checkpoint was trained with the %s model",
+                         m.model ? "rigid" : "paper"), -1;
+    r->scn.model = (arm_model_t)m.model;
     if (m.scenario_hash != (uint32_t)scn_hash(&r->scn))
         return cli_error(CMD, "%s: made for another scenario (hash %08x, this one %08x)",
                          r->ckpt_path, m.scenario_hash, (unsigned)scn_hash(&r->scn)), -1;
@@ -256,6 +265,9 @@ static int setup_resume(run_t *r, uint32_t *done)
     trainer_init(&r->t, &r->scn, &r->preset, weights, m.seed, 0);
     r->t.prng = m.prng;
     *done = m.cycles;
+    if (m.cycles >= (uint32_t)r->o.cycles)
+        return cli_error(CMD, "--cycles: the checkpoint already has %u cycles; ask for more",
+                         m.cycles), -1;
     return truncate_log(r->log_path, m.cycles);
 }
 
@@ -320,9 +332,6 @@ int cmd_train(int argc, char **argv)
     set_paths(&r);
     if (r.o.resume ? setup_resume(&r, &done) : setup_new(&r))
         return EXIT_BADARG;
-    if (done >= (uint32_t)r.o.cycles)
-        return cli_error(CMD, "--cycles: the checkpoint already has %u cycles; ask for more",
-                         done);
     if (make_dirs(r.dir) != 0)
         return cli_error(CMD, "%s: cannot create: %s", r.dir, strerror(errno)), 1;
     FILE *log = fopen(r.log_path, r.o.resume ? "a" : "w");

@@ -171,8 +171,8 @@ static int check_timing(const scenario_t *s, scn_fail_t *e)
 {
     double r = s->dt / s->substep;
     if (s->substep > s->dt)
-        return fail(e, F_SUBSTEP, BIT(F_DT), "%.17g is more than dt = %.17g (allowed range: (0, dt])",
-                    s->substep, s->dt);
+        return fail(e, F_SUBSTEP, BIT(F_DT),
+                    "%.17g is more than dt = %.17g (allowed range: (0, dt])", s->substep, s->dt);
     if (fabs(r - floor(r + 0.5)) > 1e-9)
         return fail(e, F_SUBSTEP, BIT(F_DT),
                     "dt / substep = %.17g is not a whole number (allowed: dt a whole multiple)", r);

@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -148,9 +149,42 @@ static int write_all(int fd, const unsigned char *p, size_t n)
     return 0;
 }
 
+/* fsync the folder holding path, best effort (some file systems refuse it). */
+static void sync_dir(const char *path)
+{
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(dir, sizeof dir, ".");
+    else if (slash == path)
+        snprintf(dir, sizeof dir, "/");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    const int fd = open(dir, O_RDONLY);
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
+}
+
+/* Index of the first non-finite float of w[0..n), or n. */
+static size_t first_nonfinite(const float *w, size_t n)
+{
+    size_t i = 0;
+    while (i < n && isfinite(w[i]))
+        i++;
+    return i;
+}
+
 int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err, size_t errlen)
 {
     const size_t nw = (size_t)meta->layout.size * RLARM_FUNCS;
+    const size_t bad = first_nonfinite(w, nw);
+    if (bad < nw) {
+        snprintf(err, errlen, "%s: weight %zu (cell %zu, function %zu) is not finite: the "
+                 "learner diverged; not written", path, bad, bad / RLARM_FUNCS, bad % RLARM_FUNCS);
+        return -1;
+    }
     buf_t b = {NULL, 0, header_bytes() + 4 * nw + 4, 0};
     b.p = malloc(b.cap);
     if (!b.p)
@@ -174,6 +208,8 @@ int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err
         rc = -1;
     if (rc == 0)
         rc = rename(tmp, path);
+    if (rc == 0)
+        sync_dir(path); /* the rename itself survives a power cut */
     free(b.p);
     if (rc != 0) {
         const int e = errno;
@@ -185,7 +221,15 @@ int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err
     return 0;
 }
 
-/* Read a whole file into a malloc'ed buffer. */
+/* The largest file this build can load: a header, a full-capacity table, the CRC. */
+static size_t max_file_bytes(void)
+{
+    return header_bytes() + 4 * (size_t)RLARM_CMAC_CAPACITY * RLARM_FUNCS + 4;
+}
+
+/* Read a whole file into a malloc'ed buffer; a file longer than any this build can
+ * load is refused after max_file_bytes() + 1 bytes (a FIFO or /dev/zero cannot make
+ * it allocate without bound). */
 static int read_file(const char *path, buf_t *b, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");
@@ -193,26 +237,15 @@ static int read_file(const char *path, buf_t *b, char *err, size_t errlen)
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    size_t cap = 1 << 16, n = 0;
+    const size_t cap = max_file_bytes() + 1;
     unsigned char *p = malloc(cap);
-    while (p) {
-        n += fread(p + n, 1, cap - n, f);
-        if (n < cap)
-            break;
-        unsigned char *q = cap < ((size_t)1 << 30) ? realloc(p, cap * 2) : NULL;
-        if (!q) {
-            free(p);
-            p = NULL;
-            break;
-        }
-        p = q;
-        cap *= 2;
-    }
+    const size_t n = p ? fread(p, 1, cap, f) : 0;
     const int bad = ferror(f);
     fclose(f);
-    if (!p || bad) {
+    if (!p || bad || n == cap) {
         free(p);
-        return fail(err, errlen, path, !p ? "file too large" : "read error");
+        return fail(err, errlen, path,
+                    !p ? "out of memory" : bad ? "read error" : "file too large for this build");
     }
     b->p = p;
     b->n = 0;
@@ -284,8 +317,58 @@ static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, si
         return fail(err, errlen, path, "truncated header");
     if (learner_params_check(p) != LEARNER_OK)
         return fail(err, errlen, path, "invalid learning parameters");
-    if ((m->prng.inc & 1u) == 0 || m->prng.has_spare > 1u || m->model > 1u)
+    if ((m->prng.inc & 1u) == 0 || m->prng.has_spare > 1u || !isfinite(m->prng.spare) ||
+        m->model > 1u)
         return fail(err, errlen, path, "invalid generator state or model");
+    if (!(m->dt > 0.0f && isfinite(m->dt)) || !(m->torque_max > 0.0f && isfinite(m->torque_max)))
+        return fail(err, errlen, path, "invalid dt or torque_max (allowed: finite, > 0)");
+    return 0;
+}
+
+int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, float *w,
+              size_t cap, char *err, size_t errlen)
+{
+    /* The parser reads through buf_t, which never writes; the cast drops const only
+     * to share the type with the writer. */
+    buf_t b = {(unsigned char *)(uintptr_t)data, 0, len, 0};
+    tbl_meta_t m;
+    char msg[160];
+    /* The CRC first: a file that fails it is reported as corrupted, whatever it says. */
+    if (b.cap < header_bytes() + 4) {
+        if (b.cap >= 8 && memcmp(b.p, TBL_MAGIC, 8) != 0)
+            return fail(err, errlen, name, "not an rlarm tables file (bad magic)");
+        snprintf(msg, sizeof msg, "truncated: %zu bytes, shorter than a header (%zu)", b.cap,
+                 header_bytes() + 4);
+        return fail(err, errlen, name, msg);
+    }
+    if (tbl_crc32(0, b.p, b.cap - 4) !=
+        ((uint32_t)b.p[b.cap - 4] | (uint32_t)b.p[b.cap - 3] << 8 |
+         (uint32_t)b.p[b.cap - 2] << 16 | (uint32_t)b.p[b.cap - 1] << 24)) {
+        if (memcmp(b.p, TBL_MAGIC, 8) != 0)
+            return fail(err, errlen, name, "not an rlarm tables file (bad magic)");
+        return fail(err, errlen, name, "CRC-32 mismatch: truncated or corrupted");
+    }
+    if (parse_header(&b, &m, name, err, errlen) != 0)
+        return -1;
+    const size_t nw = (size_t)m.layout.size * RLARM_FUNCS;
+    if (b.n + 4 * nw + 4 != b.cap)
+        return fail(err, errlen, name, "weights do not match the layout's size");
+    if (nw > cap)
+        return fail(err, errlen, name, "table larger than this build's capacity");
+    /* Every weight finite before any is copied: a bad file never half-loads. A NaN
+     * or an infinity cannot come from a sane trainer (tbl_save refuses them). */
+    for (size_t i = 0; i < nw; i++) {
+        const float f = get_f32(&b);
+        if (!isfinite(f)) {
+            snprintf(msg, sizeof msg, "weight %zu (cell %zu, function %zu) is not finite", i,
+                     i / RLARM_FUNCS, i % RLARM_FUNCS);
+            return fail(err, errlen, name, msg);
+        }
+    }
+    b.n -= 4 * nw;
+    for (size_t i = 0; i < nw; i++)
+        w[i] = get_f32(&b);
+    *meta = m;
     return 0;
 }
 
@@ -294,31 +377,7 @@ int tbl_load(const char *path, tbl_meta_t *meta, float *w, size_t cap, char *err
     buf_t b;
     if (read_file(path, &b, err, errlen) != 0)
         return -1;
-    tbl_meta_t m;
-    int rc = -1;
-    /* The CRC first: a file that fails it is reported as corrupted, whatever it says. */
-    if (b.cap < header_bytes() + 4) {
-        fail(err, errlen, path, "truncated (shorter than a header)");
-    } else if (tbl_crc32(0, b.p, b.cap - 4) !=
-               ((uint32_t)b.p[b.cap - 4] | (uint32_t)b.p[b.cap - 3] << 8 |
-                (uint32_t)b.p[b.cap - 2] << 16 | (uint32_t)b.p[b.cap - 1] << 24)) {
-        if (b.cap >= 8 && memcmp(b.p, TBL_MAGIC, 8) != 0)
-            fail(err, errlen, path, "not an rlarm tables file (bad magic)");
-        else
-            fail(err, errlen, path, "CRC-32 mismatch: truncated or corrupted");
-    } else if (parse_header(&b, &m, path, err, errlen) == 0) {
-        const size_t nw = (size_t)m.layout.size * RLARM_FUNCS;
-        if (b.n + 4 * nw + 4 != b.cap) {
-            fail(err, errlen, path, "weights do not match the layout's size");
-        } else if (nw > cap) {
-            fail(err, errlen, path, "table larger than this build's capacity");
-        } else {
-            for (size_t i = 0; i < nw; i++)
-                w[i] = get_f32(&b);
-            *meta = m;
-            rc = 0;
-        }
-    }
+    const int rc = tbl_parse(b.p, b.cap, path, meta, w, cap, err, errlen);
     free(b.p);
     return rc;
 }

@@ -65,13 +65,21 @@ uint32_t tbl_crc32(uint32_t crc, const void *data, size_t n);
 
 /* Write meta and the weights w (layout.size * RLARM_FUNCS floats) to path atomically:
  * a temporary file in the same folder, flushed and fsync'ed, then renamed over path.
+ * Non-finite weights (a diverged learner) are refused: nothing is written.
  * 0, or -1 with a message in err. */
 int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err, size_t errlen);
 
 /* Read path into meta and w (room for cap floats). Checks magic, version, joints,
  * K, functions, the layout, sizes and the CRC before anything is used; a
  * truncated, corrupted, wrong-version or wrong-layout file is an error, never a
- * partial load (w is written only after every check passed). 0, or -1 with a message. */
+ * partial load (w is written only after every check passed). A file longer than the
+ * largest this build can load is refused without reading it all. 0, or -1 with a message. */
 int tbl_load(const char *path, tbl_meta_t *meta, float *w, size_t cap, char *err, size_t errlen);
+
+/* tbl_load on the len bytes at data (a whole file in memory; name is what the
+ * messages call it). The same checks, in the same order, plus: every weight is
+ * finite (checked before any is copied), dt and torque_max finite and > 0. */
+int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, float *w,
+              size_t cap, char *err, size_t errlen);
 
 #endif /* RLARM_TABLES_H */
