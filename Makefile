@@ -76,12 +76,15 @@ $(BUILD)/run_tests: $(TEST_O) $(TRAINER_O) $(CORE_O)
 	$(CC) $(CFLAGS) $^ -o $@ $$(pkg-config --libs check) -lm
 
 # ---- train: the quick start's main job --------------------------------------
-# Replaces the run in $(OUT); runs/last points at the latest one.
+# Replaces the run in $(OUT); runs/last points at the latest one. SCENARIO=FILE trains
+# (and evaluates) another scenario, e.g. tools/scenarios/soft-arrival.txt.
 TRAIN_FLAGS ?=
+SCENARIO ?=
+SCN_FLAG = $(if $(SCENARIO),--scenario $(SCENARIO))
 train: $(BUILD)/rlarm
-	./$(BUILD)/rlarm train --preset $(CASE) --seed $(SEED) --out $(OUT) --force $(TRAIN_FLAGS)
+	./$(BUILD)/rlarm train --preset $(CASE) --seed $(SEED) --out $(OUT) --force $(SCN_FLAG) $(TRAIN_FLAGS)
 	@mkdir -p runs && ln -sfn $(abspath $(OUT)) runs/last
-	./$(BUILD)/rlarm eval --tables $(OUT)/tables.bin --out $(OUT) --summary
+	./$(BUILD)/rlarm eval --tables $(OUT)/tables.bin --out $(OUT) --summary $(SCN_FLAG)
 
 # ---- check: every test ---------------------------------------------------------
 CHECK_EXTRA :=

@@ -1,6 +1,7 @@
 /* check_arm.c - dynamics, RK4, kinematics and the event checks of arm_step. */
 #include <check.h>
 #include <math.h>
+#include <string.h>
 
 #include "arm.h"
 
@@ -350,15 +351,42 @@ START_TEST(test_step_saturates_and_is_deterministic)
 }
 END_TEST
 
+/* arrive_speed: passing through D faster than the limit is no success (the trial
+ * goes on); the same pass with no limit succeeds at once. */
+START_TEST(test_arrive_speed)
+{
+    scenario_t s;
+    double sol[2][2];
+    scn_default(&s);
+    ck_assert_int_eq(arm_ik(&s, s.dest, sol), 2);
+    const double zero[2] = {0.0, 0.0};
+    arm_state_t fast = {{sol[1][0], sol[1][1]}, {3.0, 0.0}}, fast2 = fast;
+    rl_event_t ev;
+    arm_step(&s, &fast, zero, 0, &ev);
+    ck_assert_int_eq(ev.kind, RL_EV_SUCCESS);
+    s.arrive_speed = 2.0;
+    arm_step(&s, &fast2, zero, 0, &ev);
+    ck_assert_int_ne(ev.kind, RL_EV_SUCCESS);
+    arm_state_t slow = {{sol[1][0], sol[1][1]}, {0.1, 0.0}}; /* gravity adds < 1 rad/s */
+    arm_step(&s, &slow, zero, 0, &ev);
+    ck_assert_int_eq(ev.kind, RL_EV_SUCCESS);
+    ck_assert_float_le(fabsf(ev.thd[0]) + fabsf(ev.thd[1]), 2.0f);
+}
+END_TEST
+
+/* A NaN torque is no torque (never a NaN state); a NaN angle counts as a limit. */
 START_TEST(test_nan_is_a_limit)
 {
     scenario_t s;
-    arm_state_t st = {{3.0, 0.3}, {0.0, 0.0}};
-    rl_event_t ev;
-    const double tau[2] = {NAN, 0.0};
+    arm_state_t st = {{3.0, 0.3}, {0.0, 0.0}}, ref = st, bad = {{NAN, 0.3}, {0.0, 0.0}};
+    rl_event_t ev, ev_ref;
+    const double tau[2] = {NAN, 0.0}, zero[2] = {0.0, 0.0};
     scn_default(&s);
-    s.torque_max = INFINITY;
     arm_step(&s, &st, tau, 0, &ev);
+    arm_step(&s, &ref, zero, 0, &ev_ref);
+    ck_assert(memcmp(&st, &ref, sizeof st) == 0);
+    ck_assert_int_eq(ev.kind, ev_ref.kind);
+    ck_assert(arm_collides(&s, bad.th, &ev));
     ck_assert_int_eq(ev.kind, RL_EV_LIMIT);
 }
 END_TEST
@@ -389,6 +417,7 @@ Suite *arm_suite(void)
     tcase_add_test(col, test_limit_event);
     tcase_add_test(col, test_step_saturates_and_is_deterministic);
     tcase_add_test(col, test_nan_is_a_limit);
+    tcase_add_test(col, test_arrive_speed);
     suite_add_tcase(su, col);
     return su;
 }

@@ -185,7 +185,7 @@ START_TEST(test_hash)
     b = a;
     /* CRC-32 of the canonical text, computed independently with Python's zlib.crc32
      * over "model=0\ndt=0.02\n..." written with %.17g: pins the format. */
-    ck_assert_uint_eq(scn_hash(&a), 0x8279d910ul);
+    ck_assert_uint_eq(scn_hash(&a), 0x490c9db4ul);
     ck_assert_uint_eq(scn_hash(&a), scn_hash(&b));
     b.obs[2].y1 = 0.1000000001;
     ck_assert_uint_ne(scn_hash(&a), scn_hash(&b));
@@ -198,6 +198,22 @@ START_TEST(test_hash)
 }
 END_TEST
 
+/* The documented default file in tools/scenarios is the built-in default, field for field. */
+START_TEST(test_default_file_is_default)
+{
+    scenario_t a, b;
+    char err[256];
+    scn_default(&a);
+    scn_default(&b);
+    b.tol = 0.5; /* every field must come from the file, so start elsewhere */
+    b.n_obstacles = 0;
+    ck_assert_int_eq(scn_load(&b, "tools/scenarios/default.txt", err, sizeof err), 0);
+    ck_assert_uint_eq(scn_hash(&a), scn_hash(&b));
+    ck_assert_int_eq(scn_load(&b, "tools/scenarios/soft-arrival.txt", err, sizeof err), 0);
+    ck_assert_double_eq(b.arrive_speed, 1.0);
+}
+END_TEST
+
 Suite *scenario_suite(void);
 
 Suite *scenario_suite(void)
@@ -207,6 +223,7 @@ Suite *scenario_suite(void)
     tcase_add_test(tc, test_default_valid);
     tcase_add_test(tc, test_load_good);
     tcase_add_test(tc, test_load_partial);
+    tcase_add_test(tc, test_default_file_is_default);
     tcase_add_test(tc, test_hash);
     suite_add_tcase(su, tc);
     TCase *bad = tcase_create("bad files");

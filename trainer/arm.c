@@ -3,14 +3,15 @@
  * two-link arm (see arm.h and PAPER-NOTES for the frame and both models).
  *
  * arm_step is the training hot path (tens of millions of calls): every RK4
- * derivative evaluation takes sin/cos of theta1 and theta2 once (gcc merges each
- * pair into one sincos) and gets sin(theta1 - theta2) by the addition formula;
+ * derivative evaluation takes sin/cos of theta1 and theta2 once (trig_sincos: the
+ * same bits on every machine) and gets sin(theta1 - theta2) by the addition formula;
  * the trig of a substep's end state is shared by its collision check and by the
  * first stage of the next substep.
  */
 #include "arm.h"
 
 #include <math.h>
+#include "trig.h"
 
 /* Appendix A.2, exactly as printed. */
 static const double M11 = ARM_M1 * ARM_L1 * ARM_L1 / 6.0 + 0.5 * ARM_M2 * ARM_L1 * ARM_L1 +
@@ -29,13 +30,8 @@ typedef struct {
 
 static void trig_of(const double th[2], arm_trig_t *t)
 {
-    /* locals first: t may alias th as far as the compiler knows, which would
-     * keep it from merging each sin/cos pair into one sincos call */
-    double a = th[0], b = th[1];
-    t->s1 = sin(a);
-    t->c1 = cos(a);
-    t->s2 = sin(b);
-    t->c2 = cos(b);
+    trig_sincos(th[0], &t->s1, &t->c1);
+    trig_sincos(th[1], &t->s2, &t->c2);
 }
 
 /* sin(theta1 - theta2) by the addition formula: no third sin call. */
@@ -276,12 +272,15 @@ int arm_at_dest(const scenario_t *s, const double th[2])
     return at_dest_trig(s, &t);
 }
 
-/* The event at one checked configuration: a collision beats success there. */
+/* The event at one checked configuration: a collision beats success there. Success
+ * also needs the joints slow enough (arrive_speed; Section 9.3's weakness): a faster
+ * pass through D is no event and the trial goes on. */
 static rl_event_kind_t event_at(const scenario_t *s, const arm_state_t *x, const arm_trig_t *t,
                                 int *joint)
 {
     rl_event_kind_t k = collides_trig(s, x->th, t, joint);
-    if (k == RL_EV_NONE && at_dest_trig(s, t))
+    if (k == RL_EV_NONE && fabs(x->thd[0]) + fabs(x->thd[1]) <= s->arrive_speed &&
+        at_dest_trig(s, t))
         k = RL_EV_SUCCESS;
     return k;
 }
@@ -398,9 +397,10 @@ void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int fre
               rl_event_t *ev)
 {
     double ts[2];
-    for (int j = 0; j < 2; j++) /* PAPER-NOTES: the arm gets the saturated torque */
-        ts[j] = tau[j] > s->torque_max ? s->torque_max
-                                        : (tau[j] < -s->torque_max ? -s->torque_max : tau[j]);
+    for (int j = 0; j < 2; j++) /* PAPER-NOTES: the arm gets the saturated torque; NaN: none */
+        ts[j] = tau[j] != tau[j] ? 0.0
+                : tau[j] > s->torque_max ? s->torque_max
+                : (tau[j] < -s->torque_max ? -s->torque_max : tau[j]);
     int n_sub = (int)(s->dt / s->substep + 0.5); /* a whole number (scn_validate) */
     arm_trig_t t0, t1;
     arm_state_t cur = *st;

@@ -56,7 +56,8 @@ int arm_collides(const scenario_t *s, const double th[2], rl_event_t *ev);
 
 /* One control step of s->dt under torques tau (saturated here to +/- torque_max):
  * RK4 substeps, and between and within them checks of joint limits, obstacles and
- * the destination at configurations no more than check_step apart for any point of
+ * the destination (tip within tol and |th1dot| + |th2dot| <= arrive_speed) at
+ * configurations no more than check_step apart for any point of
  * either link, in time order. The first event found ends the step: *st is then the
  * last configuration checked (at the event for success, just before it for a
  * collision) and ev->thd the rates there (the rates before the collision).

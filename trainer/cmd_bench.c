@@ -6,7 +6,8 @@
  * same saved state, once plain (timed) and once recording every arm_step call
  * (state in, torques); the recorded calls are then replayed alone (timed). The
  * replay is the simulation of exactly those cycles; the rest is learning and
- * bookkeeping. */
+ * bookkeeping. Times are the process's CPU time, so that other processes on a
+ * shared machine slow the figures less (they still share caches and cores). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +15,7 @@
 #include "cli.h"
 #include "progress.h"
 #include "train.h"
+#include <time.h>
 
 #define CMD "bench"
 #define REPS 5
@@ -41,6 +43,13 @@ static void recording_step(const scenario_t *s, arm_state_t *st, const double ta
     arm_step(s, st, tau, free_arm, ev);
 }
 
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     const double x = *(const double *)a, y = *(const double *)b;
@@ -58,17 +67,17 @@ static double timed_cycles(trainer_t *t, long cycles, uint64_t *steps)
 {
     train_stats_t st;
     memset(&st, 0, sizeof st);
-    const double t0 = progress_now();
+    const double t0 = cpu_now();
     for (long c = 0; c < cycles; c++)
         trainer_cycle(t, 5000u, &st);
     *steps += st.steps;
-    return progress_now() - t0;
+    return cpu_now() - t0;
 }
 
 static double replay(const scenario_t *s)
 {
     volatile double sink = 0.0; /* keeps the replay from being optimized away */
-    const double t0 = progress_now();
+    const double t0 = cpu_now();
     for (size_t i = 0; i < n_rec; i++) {
         arm_state_t st = rec[i].st;
         rl_event_t ev;
@@ -76,7 +85,7 @@ static double replay(const scenario_t *s)
         sink += st.th[0];
     }
     (void)sink;
-    return progress_now() - t0;
+    return cpu_now() - t0;
 }
 
 int cmd_bench(int argc, char **argv)

@@ -42,6 +42,7 @@ void scn_default(scenario_t *s)
     s->dest[1] = 0.395;
     s->tol = 0.03;
     s->check_step = 0.01;
+    s->arrive_speed = SCN_NO_SPEED_LIMIT;
     s->max_steps = 100;
     s->n_obstacles = 3;
     memcpy(s->obs, obs, sizeof obs);
@@ -52,7 +53,7 @@ void scn_default(scenario_t *s)
 /* The keys of a file; F_OBS may repeat. Also the fields consistency errors name. */
 typedef enum {
     F_MODEL, F_DT, F_SUBSTEP, F_TORQUE, F_MAXSTEPS, F_TH1MIN, F_TH1MAX, F_TH2MIN, F_TH2MAX,
-    F_DEST, F_TOL, F_CHECK, F_OBS, F_COUNT
+    F_DEST, F_TOL, F_CHECK, F_ARRIVE, F_OBS, F_COUNT
 } scn_field_t;
 
 static const char *const field_name[F_COUNT] = {
@@ -62,6 +63,7 @@ static const char *const field_name[F_COUNT] = {
     [F_TH1MAX] = "theta1_max",    [F_TH2MIN] = "theta2_min",
     [F_TH2MAX] = "theta2_max",    [F_DEST] = "dest",
     [F_TOL] = "tol",              [F_CHECK] = "check_step",
+    [F_ARRIVE] = "arrive_speed",
     [F_OBS] = "obstacle",
 };
 
@@ -78,6 +80,7 @@ static const scn_range_t field_range[F_COUNT] = {
     [F_TH2MIN] = {-SCN_PI, SCN_PI}, [F_TH2MAX] = {-SCN_PI, SCN_PI},
     [F_DEST] = {-SCN_REACH, SCN_REACH}, [F_TOL] = {1e-4, 0.2},
     [F_CHECK] = {1e-3, 0.1},       [F_OBS] = {-2.0, 2.0},
+    [F_ARRIVE] = {0.01, SCN_NO_SPEED_LIMIT},
 };
 
 #define SCN_MAX_SUBSTEPS 1000 /* dt / substep */
@@ -151,7 +154,8 @@ static int check_ranges(const scenario_t *s, scn_fail_t *e)
     } v[] = {{F_DT, s->dt},           {F_SUBSTEP, s->substep}, {F_TORQUE, s->torque_max},
              {F_MAXSTEPS, s->max_steps}, {F_TH1MIN, s->th_min[0]}, {F_TH1MAX, s->th_max[0]},
              {F_TH2MIN, s->th_min[1]}, {F_TH2MAX, s->th_max[1]}, {F_DEST, s->dest[0]},
-             {F_DEST, s->dest[1]},     {F_TOL, s->tol},         {F_CHECK, s->check_step}};
+             {F_DEST, s->dest[1]},     {F_TOL, s->tol},         {F_CHECK, s->check_step},
+             {F_ARRIVE, s->arrive_speed}};
     if (s->model != ARM_MODEL_PAPER && s->model != ARM_MODEL_RIGID)
         return fail(e, F_MODEL, 0, "unknown model (allowed: paper, rigid)");
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
@@ -325,6 +329,7 @@ static double *field_ptr(scenario_t *s, scn_field_t f)
     case F_DEST: return s->dest;
     case F_TOL: return &s->tol;
     case F_CHECK: return &s->check_step;
+    case F_ARRIVE: return &s->arrive_speed;
     default: return NULL;
     }
 }
@@ -337,7 +342,7 @@ static int set_field(scn_reader_t *r, const char *key, char *val, scn_fail_t *e)
     if (f == F_COUNT) {
         fail(e, F_COUNT, 0, "unknown key (allowed: model, dt, substep, torque_max, max_steps, "
                             "theta1_min, theta1_max, theta2_min, theta2_max, dest, tol, "
-                            "check_step, obstacle)");
+                            "check_step, arrive_speed, obstacle)");
         snprintf(e->name, sizeof e->name, "%.39s", key);
         return -1;
     }
@@ -462,6 +467,7 @@ unsigned long scn_hash(const scenario_t *s)
     n = put(buf, n, cap, "dest_y", s->dest[1]);
     n = put(buf, n, cap, "tol", s->tol);
     n = put(buf, n, cap, "check_step", s->check_step);
+    n = put(buf, n, cap, "arrive_speed", s->arrive_speed);
     n = put(buf, n, cap, "max_steps", (double)s->max_steps);
     n = put(buf, n, cap, "n_obstacles", (double)s->n_obstacles);
     for (int k = 0; k < s->n_obstacles && k < SCN_MAX_OBSTACLES; k++) {

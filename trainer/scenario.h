@@ -9,6 +9,8 @@
 #include <stddef.h>
 
 #define SCN_MAX_OBSTACLES 8
+/* arrive_speed that no arm reaches: success at any speed, the paper's task (rad/s) */
+#define SCN_NO_SPEED_LIMIT 1000.0
 
 typedef enum { ARM_MODEL_PAPER = 0, ARM_MODEL_RIGID = 1 } arm_model_t;
 
@@ -26,6 +28,7 @@ typedef struct {
     double th_max[2];         /* upper joint limits, rad (7pi/4, 3pi/4) */
     double dest[2];           /* destination D, m (-0.193, 0.395) */
     double tol;               /* reached when |tip - D| < tol, m (0.03) */
+    double arrive_speed;      /* ... and |th1dot| + |th2dot| <= this, rad/s (1000: no limit, the paper) */
     double check_step;        /* largest motion of any link point between two collision checks, m (0.01) */
     int max_steps;            /* steps per trial before timeout (100) */
     int n_obstacles;          /* 0..SCN_MAX_OBSTACLES */
@@ -39,7 +42,7 @@ void scn_default(scenario_t *s);
  * override only some fields). '#' starts a comment. Keys:
  *   model = paper|rigid       dt = S   substep = S   torque_max = NM   max_steps = N
  *   theta1_min, theta1_max, theta2_min, theta2_max = RAD
- *   dest = X, Y               tol = M   check_step = M
+ *   dest = X, Y               tol = M   check_step = M   arrive_speed = RAD_PER_S
  *   obstacle = X0, Y0, X1, Y1 (each line adds one; the first obstacle line in a
  *                              file replaces the default obstacles)
  * On error returns -1, leaves *s unchanged and writes one line naming the file,

@@ -109,20 +109,25 @@ static float clampf(float x, float lo, float hi)
     return x < lo ? lo : (x > hi ? hi : x);
 }
 
-/* Eqs. 6 and 10 for one queued visit with trace factor d = lambda^j. */
+/* Eqs. 6 and 10 for one queued visit with trace factor d = lambda^j. The steps are
+ * worked out once per visit: the weights could alias v as far as the compiler knows. */
 static void update_visit(learner_t *l, const learner_visit_t *v, float eps, float d)
 {
     const float inv_k = 1.0f / (float)RLARM_CMAC_K;
     const float dv = l->p.alpha * eps * d * inv_k;
     const float da = l->p.beta * eps * d * inv_k;
+    float dmu[RLARM_JOINTS], dsigma[RLARM_JOINTS];
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        dmu[j] = da * v->e[j];
+        dsigma[j] = da * v->e[RLARM_JOINTS + j];
+    }
+    const float mu_lo = l->mu_lo, mu_hi = l->mu_hi, s_lo = l->sigma_lo, s_hi = l->sigma_hi;
     for (int k = 0; k < RLARM_CMAC_K; k++) {
         float *cell = l->w + v->tiles[k] * (uint32_t)RLARM_FUNCS;
         cell[RLARM_F_V] += dv;
         for (int j = 0; j < RLARM_JOINTS; j++) {
-            float *mu = &cell[RLARM_F_MU(j)];
-            float *sigma = &cell[RLARM_F_SIGMA(j)];
-            *mu = clampf(*mu + da * v->e[j], l->mu_lo, l->mu_hi);
-            *sigma = clampf(*sigma + da * v->e[RLARM_JOINTS + j], l->sigma_lo, l->sigma_hi);
+            cell[RLARM_F_MU(j)] = clampf(cell[RLARM_F_MU(j)] + dmu[j], mu_lo, mu_hi);
+            cell[RLARM_F_SIGMA(j)] = clampf(cell[RLARM_F_SIGMA(j)] + dsigma[j], s_lo, s_hi);
         }
     }
 }
