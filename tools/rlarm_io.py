@@ -20,7 +20,8 @@ import numpy as np
 
 LOG_COLUMNS = ("cycle", "successes", "collisions", "timeouts", "steps", "mean_return",
                "obstacle_hits", "limit_hits", "speed_penalties", "arrival_speed", "wall_s")
-EVAL_COLUMNS = ("start", "theta1", "theta2", "label", "outcome", "steps", "arrival_speed")
+EVAL_COLUMNS = ("start", "theta1", "theta2", "label", "outcome", "steps", "arrival_speed",
+                "torque_change")
 TRACE_COLUMNS = ("step", "t", "theta1", "theta1dot", "theta2", "theta2dot", "tau1", "tau2",
                  "V", "elbow_x", "elbow_y", "tip_x", "tip_y", "event")
 CSPACE_COLUMNS = ("i1", "i2", "theta1", "theta2", "label")
@@ -37,7 +38,7 @@ _LOG_TYPES = dict(cycle="i", successes="i", collisions="i", timeouts="i", steps=
                   mean_return="f", obstacle_hits="i", limit_hits="i", speed_penalties="i",
                   arrival_speed="f?", wall_s="f")
 _EVAL_TYPES = dict(start="s", theta1="f", theta2="f", label="s", outcome="s", steps="i",
-                   arrival_speed="f?")
+                   arrival_speed="f?", torque_change="f")
 _TRACE_TYPES = dict(step="i", t="f", theta1="f", theta1dot="f", theta2="f", theta2dot="f",
                     tau1="f", tau2="f", V="f", elbow_x="f", elbow_y="f", tip_x="f",
                     tip_y="f", event="s")

@@ -90,6 +90,7 @@ def eval_stats(ev):
                                          if k else float("nan"))
     ok = rate & (ev["outcome"] == "success")
     out["arrival"] = float(np.nanmean(ev["arrival_speed"][ok])) if ok.any() else float("nan")
+    out["chatter"] = float(ev["torque_change"][ok].mean()) if ok.any() else float("nan")
     out["steps_success"] = float(ev["steps"][ok].mean()) if ok.any() else float("nan")
     for m in ("motion1", "motion2"):
         hit = np.nonzero(names == m)[0]
@@ -166,8 +167,8 @@ def training_table(groups, spread):
 
 def eval_table(groups, spread):
     out = ["| case | runs | starts (reachable / all) | success % reachable | success % all | "
-           "collision % all | timeout % all | arrival speed at success (rad/s) | motion1 | motion2 |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+           "collision % all | timeout % all | arrival speed at success (rad/s) | torque change (Nm/step) | motion1 | motion2 |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     any_eval = False
     for case, runs in groups:
         runs = [r for r in runs if r["eval"] is not None]
@@ -179,7 +180,7 @@ def eval_table(groups, spread):
         for label, rr in rows:
             es = [r["eval"] for r in rr]
             agg = label == case and len(runs) > 1
-            out.append("| %s | %d | %s / %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            out.append("| %s | %d | %s / %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 ("**%s** (%s)" % (label, "mean ± std" if spread == "std" else "mean [min-max]"))
                 if agg else label, len(es),
                 aggregate([e["n_reach"] for e in es], spread),
@@ -189,6 +190,7 @@ def eval_table(groups, spread):
                 aggregate([e["collision_all"] for e in es], spread, "%.1f"),
                 aggregate([e["timeout_all"] for e in es], spread, "%.1f"),
                 aggregate([e["arrival"] for e in es], spread, "%.2f"),
+                aggregate([e["chatter"] for e in es], spread, "%.2f"),
                 _motion(es[0]["motion1"]) if len(es) == 1 else
                 "%d/%d success" % (sum(1 for e in es if e["motion1"] and e["motion1"][0] == "success"), len(es)),
                 _motion(es[0]["motion2"]) if len(es) == 1 else
@@ -198,7 +200,7 @@ def eval_table(groups, spread):
             m1 = "success, %d steps" % p["motion1"] if p["motion1"] else "-"
             m2 = "success, %d steps" % p["motion2"] if p["motion2"] else "-"
             speed = "\"very high\" (Section 9.3)" if case == "case2" else "-"
-            out.append("| paper %s | - | - | - | - | - | - | %s | %s | %s |"
+            out.append("| paper %s | - | - | - | - | - | - | %s | - | %s | %s |"
                        % (case, speed, m1, m2))
     return out if any_eval else []
 

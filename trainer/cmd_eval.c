@@ -44,10 +44,34 @@ static int listed(const char *list, const char *name)
     return 0;
 }
 
+/* --trace: "all", or comma-separated names of starts; needs --out. 0, or -1 after
+ * printing the error. */
+static int check_trace(const char *list, const char *out, const eval_start_t *st, int n)
+{
+    if (!out)
+        return cli_error(CMD, "--trace: needs --out DIR (the traces are files there)"), -1;
+    if (!strcmp(list, "all"))
+        return 0;
+    for (const char *p = list;;) {
+        const char *c = strchr(p, ',');
+        const size_t len = c ? (size_t)(c - p) : strlen(p);
+        int found = 0;
+        for (int i = 0; i < n && !found; i++)
+            found = strlen(st[i].name) == len && !strncmp(p, st[i].name, len);
+        if (!found)
+            return cli_error(CMD, "--trace: '%.*s' is not a start (allowed: all, motion1, "
+                                  "motion2, gridNNN, randNNNN; comma-separated)",
+                             (int)(len < 40 ? len : 40), p), -1;
+        if (!c)
+            return 0;
+        p = c + 1;
+    }
+}
+
 /* Counts over the starts with a given label (or all). */
 typedef struct {
     int n, success, collision, timeout;
-    double steps, speed; /* sums over successes */
+    double steps, speed, change; /* sums over successes */
 } tally_t;
 
 static void tally(const eval_start_t *st, const eval_result_t *res, int n, int only_reachable,
@@ -62,6 +86,7 @@ static void tally(const eval_start_t *st, const eval_result_t *res, int n, int o
             t->success++;
             t->steps += res[i].steps;
             t->speed += res[i].arrival_speed;
+            t->change += res[i].torque_change;
         } else if (res[i].outcome == RL_EV_NONE) {
             t->timeout++;
         } else {
@@ -76,8 +101,8 @@ static void print_tally(FILE *f, const char *what, const tally_t *t)
     fprintf(f, "%-16s %5d starts  success %6.2f%%  collision %6.2f%%  timeout %6.2f%%", what,
             t->n, 100.0 * t->success / n, 100.0 * t->collision / n, 100.0 * t->timeout / n);
     if (t->success)
-        fprintf(f, "  mean steps %.1f  arrival speed %.2f rad/s", t->steps / t->success,
-                t->speed / t->success);
+        fprintf(f, "  mean steps %.1f  arrival speed %.2f rad/s  torque change %.2f Nm/step",
+                t->steps / t->success, t->speed / t->success, t->change / t->success);
     fputc('\n', f);
 }
 
@@ -165,14 +190,14 @@ static int write_eval_csv(const char *dir, const eval_start_t *st, const eval_re
     FILE *f = fopen(path, "w");
     if (!f)
         return cli_error(CMD, "%s: cannot write: %s", path, strerror(errno)), -1;
-    fputs("start,theta1,theta2,label,outcome,steps,arrival_speed\n", f);
+    fputs("start,theta1,theta2,label,outcome,steps,arrival_speed,torque_change\n", f);
     for (int i = 0; i < n; i++) {
         fprintf(f, "%s,%.6f,%.6f,%s,%s,%d,", st[i].name, st[i].th[0], st[i].th[1],
                 st[i].label == CS_REACHABLE ? "reachable" : "trapped",
                 eval_outcome_name(res[i].outcome), res[i].steps);
         if (res[i].outcome == RL_EV_SUCCESS)
             fprintf(f, "%.4f", res[i].arrival_speed);
-        fputc('\n', f);
+        fprintf(f, ",%.4f\n", res[i].torque_change);
     }
     return fclose(f) == 0 ? 0 : -1;
 }
@@ -230,6 +255,8 @@ int cmd_eval(int argc, char **argv)
     cspace_build(&map, &scn);
     const int n = eval_starts(&scn, &map, (int)n_random, (unsigned long)seed, starts,
                               EVAL_MAX_STARTS);
+    if (trace && check_trace(trace, out, starts, n) != 0)
+        return EXIT_BADARG;
     eval_greedy_t g = {&meta.layout, weights};
     for (int i = 0; i < n; i++) {
         FILE *tf = NULL;

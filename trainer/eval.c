@@ -103,7 +103,7 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
 {
     arm_state_t st = {{start->th[0], start->th[1]}, {0.0, 0.0}};
     rl_event_t ev = {RL_EV_NONE, 0, {0.0f, 0.0f}};
-    double tau[2] = {0.0, 0.0}, v = 0.0;
+    double tau[2] = {0.0, 0.0}, prev[2] = {0.0, 0.0}, v = 0.0, change = 0.0;
     int step = 0;
     res->outcome = RL_EV_NONE;
     res->arrival_speed = 0.0;
@@ -112,8 +112,12 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
         if (rc != 0)
             return rc;
         /* The arm saturates; the trace shows what it applied. */
-        for (int j = 0; j < 2; j++)
+        for (int j = 0; j < 2; j++) {
             tau[j] = fmax(-s->torque_max, fmin(s->torque_max, tau[j]));
+            if (step > 0)
+                change += fabs(tau[j] - prev[j]);
+            prev[j] = tau[j];
+        }
         if (trace)
             trace_row(trace, step, s->dt, &st, tau, v, "none");
         arm_step(s, &st, tau, 0, &ev);
@@ -124,6 +128,7 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
     }
     res->outcome = reward_terminal(ev.kind) ? ev.kind : RL_EV_NONE;
     res->steps = step;
+    res->torque_change = step > 1 ? change / (step - 1) : 0.0;
     if (res->outcome == RL_EV_SUCCESS)
         res->arrival_speed = fabs(st.thd[0]) + fabs(st.thd[1]);
     if (trace) {

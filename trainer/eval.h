@@ -42,6 +42,7 @@ typedef struct {
     rl_event_kind_t outcome; /* RL_EV_SUCCESS, RL_EV_OBSTACLE, RL_EV_LIMIT, or RL_EV_NONE = timeout */
     int steps;               /* control steps taken */
     double arrival_speed;    /* |th1dot| + |th2dot| at success, rad/s */
+    double torque_change;    /* mean over steps of |dtau1| + |dtau2|, Nm: chattering (Section 9.3) */
 } eval_result_t;
 
 /* The fixed set, then n_random random starts from seed; returns the count (<= max). */

@@ -137,13 +137,13 @@ def synth_eval(path, seed=1, n=300):
         steps = {"success": rng.integers(10, 45), "collision": rng.integers(3, 30),
                  "timeout": 100}[out]
         sp = "%.3f" % rng.uniform(2, 9) if out == "success" else ""
-        rows.append(("rand%04d" % len(rows), a, b, label, out, steps, sp))
-    rows.append(("motion1", 0.9, -1.6, "reachable", "success", 33, "7.100"))
-    rows.append(("motion2", 1.3, 0.3, "reachable", "success", 44, "6.400"))
+        rows.append(("rand%04d" % len(rows), a, b, label, out, steps, sp, rng.uniform(0, 9)))
+    rows.append(("motion1", 0.9, -1.6, "reachable", "success", 33, "7.100", 4.0))
+    rows.append(("motion2", 1.3, 0.3, "reachable", "success", 44, "6.400", 5.0))
     with open(path, "w") as fh:
         fh.write(",".join(rlarm_io.EVAL_COLUMNS) + "\n")
         for r in rows:
-            fh.write("%s,%.5f,%.5f,%s,%s,%d,%s\n" % r)
+            fh.write("%s,%.5f,%.5f,%s,%s,%d,%s,%.4f\n" % r)
 
 
 def make_run(folder, case="case2", seed=1, cycles=200, tables=True):

@@ -59,19 +59,20 @@ def test_log_missing_file():
 
 def test_eval_parses(tmp_path):
     p = write(tmp_path, "eval.csv", ",".join(rlarm_io.EVAL_COLUMNS) + "\n"
-              "grid017,3.1,-0.5,reachable,success,21,4.5\n"
-              "motion1,1.0,-1.2,reachable,collision,9,\n"
-              "rand0003,5.4,0.2,trapped,timeout,100,\n")
+              "grid017,3.1,-0.5,reachable,success,21,4.5,2.25\n"
+              "motion1,1.0,-1.2,reachable,collision,9,,3.0\n"
+              "rand0003,5.4,0.2,trapped,timeout,100,,0.5\n")
     d = rlarm_io.read_eval(p)
     assert d["start"].tolist() == ["grid017", "motion1", "rand0003"]
     assert d["outcome"].tolist() == ["success", "collision", "timeout"]
     assert d["steps"].tolist() == [21, 9, 100]
     assert d["arrival_speed"][0] == 4.5 and np.isnan(d["arrival_speed"][1:]).all()
+    assert d["torque_change"].tolist() == [2.25, 3.0, 0.5]
 
 
 def test_eval_rejects_unknown_outcome(tmp_path):
     p = write(tmp_path, "eval.csv", ",".join(rlarm_io.EVAL_COLUMNS) + "\n"
-              "a,1,1,reachable,crash,3,\n")
+              "a,1,1,reachable,crash,3,,1.0\n")
     with pytest.raises(FormatError, match="outcome"):
         rlarm_io.read_eval(p)
 

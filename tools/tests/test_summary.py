@@ -44,16 +44,17 @@ def test_plateau_includes_spike_when_in_last_quarter(tmp_path):
 def test_eval_stats(tmp_path):
     p = tmp_path / "eval.csv"
     p.write_text(",".join(rlarm_io.EVAL_COLUMNS) + "\n"
-                 "grid000,3,0,reachable,success,20,4.0\n"
-                 "grid001,3,0,reachable,success,30,6.0\n"
-                 "grid002,3,0,reachable,collision,5,\n"
-                 "grid003,5.4,0,trapped,timeout,100,\n"
-                 "motion1,1,1,reachable,success,33,9.0\n")
+                 "grid000,3,0,reachable,success,20,4.0,1.0\n"
+                 "grid001,3,0,reachable,success,30,6.0,2.0\n"
+                 "grid002,3,0,reachable,collision,5,,7.0\n"
+                 "grid003,5.4,0,trapped,timeout,100,,0.0\n"
+                 "motion1,1,1,reachable,success,33,9.0,5.0\n")
     e = summary.eval_stats(rlarm_io.read_eval(p))
     assert (e["n_reach"], e["n_all"]) == (3, 4)   # motion1 is left out of the rates
     assert abs(e["success_reach"] - 200 / 3) < 1e-9
     assert e["success_all"] == 50.0 and e["collision_all"] == 25.0 and e["timeout_all"] == 25.0
     assert e["arrival"] == 5.0 and e["steps_success"] == 25.0
+    assert e["chatter"] == 1.5                      # over successes, motions left out
     assert e["motion1"] == ("success", 33) and e["motion2"] is None
 
 
