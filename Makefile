@@ -44,7 +44,7 @@ TRAINER_O := $(call obj,$(BUILD)/host,$(TRAINER_SRC))
 MAIN_O    := $(call obj,$(BUILD)/host,trainer/main.c)
 TEST_O    := $(call obj,$(BUILD)/host,$(TEST_SRC) tests/run_tests.c)
 
-.PHONY: all train check check-unit bench bench-host clean deps-build deps-check
+.PHONY: all train check check-unit check-3link bench bench-host clean deps-build deps-check
 all: $(BUILD)/rlarm
 
 deps-build:
@@ -98,10 +98,20 @@ bench-host: $(BUILD)/rlarm
 clean:
 	rm -rf $(BUILD)
 
+# The core for a 3-link arm: the same sources with RLARM_JOINTS=3.
+$(BUILD)/three_link: tests/three_link/check_three_link.c $(CORE_SRC) Makefile | deps-check
+	@mkdir -p $(dir $@)
+	$(CC) $(CORE_WARN) $(TEST_WARN) $(CFLAGS) $(FPFLAGS) -Iinclude -DRLARM_JOINTS=3 \
+	    tests/three_link/check_three_link.c $(CORE_SRC) -o $@ $$(pkg-config --cflags --libs check) -lm
+check-3link: $(BUILD)/three_link
+	CK_FORK=no ./$(BUILD)/three_link
+CHECK_EXTRA += check-3link
+
 # Parts with their own make fragments (firmware, tools, robustness).
 -include $(wildcard firmware/*.mk tools/*.mk tests/*.mk)
 
 check: deps-check check-unit $(CHECK_EXTRA)
 bench: bench-host $(BENCH_EXTRA)
+
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
