@@ -10,8 +10,14 @@
  *
  * One greedy step, tau_j = mu_j(x) (the paper's policy without exploration):
  *   1. validate x: every input finite; angle j in [th_min_j, th_max_j] (the joint
- *      box plus a margin), |rate j| <= rate_max. Otherwise tau = 0 and a fault flag.
- *   2. the K tiles of x, exactly cmac_tiles (rlarm_cmac.h).
+ *      box plus a margin), |rate j| <= rate_max; exactly, in float arithmetic,
+ *      |x_i - mid_i| <= half_i with mid = (lo + hi) / 2, half = (hi - lo) / 2 of
+ *      the accepted range. Otherwise tau = 0 and a fault flag.
+ *   2. the K tiles of x: the cells cmac_tiles (rlarm_cmac.h) gives, computed the
+ *      short way: the fine cell f_i once per input by float-to-int truncation and
+ *      an integer clamp to [0, K (q_i - 1)] (the same elements as cmac's
+ *      floor-and-clamp for any u > -2^31; the validated box keeps |u| < 2^30),
+ *      then element (f_i + k) / K of tiling k needs no clamp.
  *   3. mu_j = sum over the K tiles, in tiling order 0..K-1:
  *        float32 tables: acc = 0.0f; acc += mu_j[tile_k]  (cmac_read's order and
  *                        start, so host and MCU agree bit for bit);
@@ -84,7 +90,8 @@
 #define CTRL_E_LAYOUT (-1) /* cmac_layout_init refused lo, width, q or size */
 #define CTRL_E_HASHED (-2) /* the descriptor's hashed flag disagrees with its layout */
 #define CTRL_E_FORMAT (-3) /* unknown format, or a mu table (or its scale) missing */
-#define CTRL_E_LIMITS (-4) /* a limit not finite, min > max, or a bound not > 0 */
+#define CTRL_E_LIMITS (-4) /* a limit not finite, min > max, a bound not > 0, or so far
+                              outside the CMAC that its fine cell overflows 2^30 */
 #define CTRL_E_LEARN (-5)  /* learning needs all RLARM_FUNCS tables, or bad params */
 
 /* Fault flags of one step (ORed; 0 = a good step). A step with any flag outputs 0 Nm. */
@@ -121,6 +128,11 @@ typedef struct {
     ctrl_limits_t lim;        /* limits, checked */
     float in_lo[RLARM_INPUTS]; /* accepted lower bound of input i (from lim) */
     float in_hi[RLARM_INPUTS]; /* accepted upper bound of input i (from lim) */
+    float in_mid[RLARM_INPUTS];   /* (in_lo + in_hi) / 2: centre of the accepted range */
+    uint32_t in_half_bits[RLARM_INPUTS]; /* bits of (in_hi - in_lo) / 2, the half-width */
+    uint32_t path;              /* fast path of the step: bit 0 int16, bit 1 hashed */
+    int32_t top[RLARM_INPUTS];  /* K * (q_i - 1): first fine cell of input i's last element */
+    uint32_t qm[RLARM_INPUTS];  /* q_i - 1: the last element of input i */
     uint32_t steps;           /* steps since reset */
     uint32_t faults;          /* faulted steps since reset */
     uint32_t last_fault;      /* CTRL_FAULT_* flags of the latest step */
@@ -145,10 +157,20 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
 /* Zero the counters (and, when learning, forget the pending visit and traces). */
 void ctrl_reset(ctrl_instance_t *c);
 
+/* The K cells of x, equal to cmac_tiles(&c->layout, x, tiles) for every x inside
+ * the accepted box (ctrl_step's fast path; exposed for the tests). */
+void ctrl_tiles(const ctrl_instance_t *c, const float x[RLARM_INPUTS], uint32_t tiles[RLARM_CMAC_K]);
+
 /* One greedy control step. x = (th_1, thdot_1, ..., th_J, thdot_J) in rad and
  * rad/s; tau receives J torques in Nm, each finite and within +/- torque_max.
  * Returns the CTRL_FAULT_* flags (0 for a good step; tau = 0 otherwise). */
 uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS]);
+
+/* Quantize n float weights w[0], w[stride], ... into q as the exporter does (see
+ * the top of this file) and return the float32 scale. Double arithmetic: meant for
+ * the host, or for re-quantizing RAM tables on the device after learning. The
+ * weights must be finite. */
+float ctrl_quantize_i16(const float *w, uint32_t stride, uint32_t n, int16_t *q);
 
 #if RLARM_CTRL_LEARN
 /* Start on-line learning: copy every function of the tables (all RLARM_FUNCS must

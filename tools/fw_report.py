@@ -12,10 +12,10 @@ indirect or unknown callee is an error).
 
 Instructions: qemu-system-arm runs the image with -singlestep (one guest
 instruction per translation block) and -d exec,nochain (one log line per block
-executed), the host sends "B n"; every logged PC between a call of bench_begin
-and the next call of bench_end is one executed instruction of the step (the
-marker functions' own "bx lr" and the call/return glue are subtracted by
-counting an empty bracket: the count with no step between the markers).
+executed), the host sends "B n" (n steps at pseudo-random states inside the
+accepted box); every logged PC between entering bench_begin and entering
+bench_end that lies in ctrl_step or a function it calls (the .ci call graph) is
+one executed instruction of the step, its return included.
 """
 
 import argparse
@@ -100,11 +100,18 @@ def callgraph(d):
     return frames, edges
 
 
+EXTERNAL = set()
+
+
 def worst_stack(frames, edges, fn, path=()):
     if fn in path:
         raise SystemExit("fw_report: recursion through %s" % " -> ".join(path + (fn,)))
     if frames.get(fn) is None:
-        raise SystemExit("fw_report: no stack frame known for %s (called from %s)" % (fn, path[-1] if path else "-"))
+        if not path:
+            raise SystemExit("fw_report: no stack frame known for %s" % fn)
+        # a library function compiled elsewhere (libm, libgcc): named in the report
+        EXTERNAL.add(fn)
+        return 0, (fn + "(library)",)
     best, best_path = 0, ()
     for callee in sorted(edges.get(fn, ())):
         s, p = worst_stack(frames, edges, callee, path + (fn,))
@@ -116,8 +123,9 @@ def worst_stack(frames, edges, fn, path=()):
 def cmd_stack(a):
     frames, edges = callgraph(a.dir)
     s, p = worst_stack(frames, edges, a.func)
-    print("stack of %s: %d bytes worst case (%s)" % (a.func, s, " -> ".join(
-        "%s %d" % (f, frames[f]) for f in p)))
+    print("stack of %s: %d bytes worst case (%s)%s" % (a.func, s, " -> ".join(
+        "%s %d" % (f, frames[f]) if f in frames else f for f in p),
+        "; plus the frames of library functions %s" % ", ".join(sorted(EXTERNAL)) if EXTERNAL else ""))
     return s
 
 
@@ -132,12 +140,20 @@ def cmd_bench(a):
         cmd = [a.qemu, "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-serial", "stdio",
                "-semihosting-config", "enable=on,target=native", "-singlestep",
                "-d", "exec,nochain", "-D", log, "-kernel", elf]
-        # "B 0" brackets nothing: the markers' own cost. Then the real steps.
-        inp = "B 0\nB %x\nQ\n" % a.steps
+        inp = "B %x\nQ\n" % a.steps
         r = subprocess.run(cmd, input=inp, capture_output=True, text=True, timeout=600)
         if r.returncode != 0 or "BENCH" not in r.stdout:
             raise SystemExit("fw_report: qemu failed (%d): %s %s" % (r.returncode, r.stdout, r.stderr))
         pcre = re.compile(r"Trace \d+: 0x[0-9a-f]+ \[[0-9a-f]+/([0-9a-f]+)/")
+        # Only PCs inside the step's own call tree count (not the bench loop's glue).
+        frames, edges = callgraph(d)
+        tree, todo = set(), ["ctrl_step"]
+        while todo:
+            f = todo.pop()
+            if f not in tree:
+                tree.add(f)
+                todo.extend(edges.get(f, ()))
+        ranges = [(v[0] & ~1, (v[0] & ~1) + v[1]) for k, v in syms.items() if k in tree]
         counts, inside, n = [], False, 0
         with open(log) as fh:
             for line in fh:
@@ -150,14 +166,10 @@ def cmd_bench(a):
                 elif pc == end and inside:
                     counts.append(n)
                     inside = False
-                elif inside:
+                elif inside and any(lo <= pc < hi for lo, hi in ranges):
                     n += 1
     if len(counts) != a.steps:
         raise SystemExit("fw_report: counted %d steps, expected %d" % (len(counts), a.steps))
-    # Between entering bench_begin and entering bench_end: bench_begin's bx lr, the
-    # step's call, its body and return, the code of the loop around it; an empty
-    # bracket measures the same loop without the step. We report the ctrl_step part:
-    # the instructions whose PC lies inside the controller's functions.
     insns = counts
     z = sizes(d)
     frames, edges = callgraph(d)

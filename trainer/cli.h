@@ -15,6 +15,7 @@ int cmd_train(int argc, char **argv);
 int cmd_eval(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_cspace(int argc, char **argv);
+int cmd_pil(int argc, char **argv);
 
 /* Print "rlarm CMD: <message>" and a newline on stderr; returns EXIT_BADARG. */
 int cli_error(const char *cmd, const char *fmt, ...)

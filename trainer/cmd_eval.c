@@ -207,7 +207,6 @@ int cmd_eval(int argc, char **argv)
     const char *tables = "runs/last/tables.bin", *out = NULL, *trace = NULL, *scn_path = NULL;
     long n_random = 0, seed = 1;
     int summary = 0;
-    char err[512];
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = NULL;
         if (!strcmp(a, "--help")) {
@@ -240,14 +239,8 @@ int cmd_eval(int argc, char **argv)
     static scenario_t scn;
     static cspace_t map;
     tbl_meta_t meta;
-    scn_default(&scn);
-    if (scn_path && scn_load(&scn, scn_path, err, sizeof err) != 0)
-        return cli_error(CMD, "%s", err);
-    if (tbl_load(tables, &meta, weights, sizeof weights / sizeof weights[0], err, sizeof err))
-        return cli_error(CMD, "%s", err);
-    scn.model = (arm_model_t)meta.model;
-    if (meta.scenario_hash != (uint32_t)scn_hash(&scn))
-        return cli_error(CMD, "%s: trained for another scenario (pass its --scenario)", tables);
+    if (eval_open(CMD, tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0]))
+        return EXIT_BADARG;
     if (!out && !trace)
         trace = NULL;
     else if (out && !trace)

@@ -213,6 +213,32 @@ static int truncate_log(const char *path, uint32_t cycles)
     return 0;
 }
 
+/* Training draws its starts uniformly from the joint box until one is collision-free
+ * and away from D (trainer_random_start): a scenario with (almost) no such room would
+ * make it loop for ever. Require at least 1% of a 50 x 50 grid over the box.
+ * (A whole-scenario check that belongs in scn_validate; here until it moves there.) */
+#define ROOM_GRID 50
+#define ROOM_MIN 25
+static int check_room(const scenario_t *s, const char *file)
+{
+    int free_n = 0;
+    for (int i = 0; i < ROOM_GRID; i++)
+        for (int j = 0; j < ROOM_GRID; j++) {
+            const double th[2] = {
+                s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (i + 0.5) / ROOM_GRID,
+                s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (j + 0.5) / ROOM_GRID};
+            rl_event_t ev;
+            free_n += !arm_collides(s, th, &ev) && !arm_at_dest(s, th);
+        }
+    if (free_n >= ROOM_MIN)
+        return 0;
+    return cli_error(CMD, "%s: theta1_min..theta2_max, obstacle, dest, tol: only %d of %d "
+                          "configurations on a grid are free starts (collision-free, away from "
+                          "dest; allowed: at least %d)",
+                     file ? file : "the scenario", free_n, ROOM_GRID * ROOM_GRID, ROOM_MIN),
+           -1;
+}
+
 static int setup_new(run_t *r)
 {
     if (preset_get(r->o.preset, &r->scn, (uint32_t)r->o.size, &r->preset) != 0)
@@ -329,6 +355,8 @@ int cmd_train(int argc, char **argv)
         r.scn.model = strcmp(r.o.model, "rigid") ? ARM_MODEL_PAPER : ARM_MODEL_RIGID;
     if (scn_validate(&r.scn, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
+    if (check_room(&r.scn, r.o.scenario) != 0)
+        return EXIT_BADARG;
     set_paths(&r);
     if (r.o.resume ? setup_resume(&r, &done) : setup_new(&r))
         return EXIT_BADARG;

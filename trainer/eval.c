@@ -3,6 +3,7 @@
 
 #include <math.h>
 #include <string.h>
+#include "cli.h"
 #include "train.h"
 
 /* Section 8.4's two motions: tip (0.36, 0.20) between B and C in the top right, and
@@ -67,6 +68,21 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
         n = add_start(s, map, name, st.th, out, n, max);
     }
     return n;
+}
+
+int eval_open(const char *cmd, const char *tables, const char *scn_path, scenario_t *scn,
+              tbl_meta_t *meta, float *w, size_t cap)
+{
+    char err[512];
+    scn_default(scn);
+    if (scn_path && scn_load(scn, scn_path, err, sizeof err) != 0)
+        return cli_error(cmd, "%s", err);
+    if (tbl_load(tables, meta, w, cap, err, sizeof err) != 0)
+        return cli_error(cmd, "%s", err);
+    scn->model = (arm_model_t)meta->model;
+    if (meta->scenario_hash != (uint32_t)scn_hash(scn))
+        return cli_error(cmd, "%s: trained for another scenario (pass its --scenario)", tables);
+    return 0;
 }
 
 const char *eval_trace_header(void)

@@ -15,6 +15,7 @@
 #include "arm.h"
 #include "cspace.h"
 #include "rlarm_cmac.h"
+#include "tables.h"
 
 #define EVAL_GRID 20
 #define EVAL_MAX_STARTS 4096
@@ -54,6 +55,12 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
  * non-zero code if it aborted, else 0. */
 int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn policy, void *ctx,
              FILE *trace, eval_result_t *res);
+
+/* Open trained tables for evaluation: the scenario (scn_default, or the file
+ * scn_path when not NULL) takes the tables' model and must be the scenario they were
+ * trained for. 0, or EXIT_BADARG after a one-line error "rlarm CMD: ...". */
+int eval_open(const char *cmd, const char *tables, const char *scn_path, scenario_t *scn,
+              tbl_meta_t *meta, float *w, size_t cap);
 
 /* The header line of a trace file. */
 const char *eval_trace_header(void);

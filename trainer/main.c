@@ -11,7 +11,8 @@ static void usage(FILE *f)
           "  train     train a preset (case1, case2) and write log, checkpoints, tables\n"
           "  eval      evaluate trained tables from the fixed start set\n"
           "  cspace    print the configuration-space map as CSV\n"
-          "  bench     measure training throughput\n",
+          "  bench     measure training throughput\n"
+          "  pil       the firmware's controller in closed loop (host, or qemu: PIL)\n",
           f);
 }
 
@@ -21,7 +22,8 @@ int main(int argc, char **argv)
         const char *name;
         int (*run)(int, char **);
     } cmds[] = {{"simulate", cmd_simulate}, {"train", cmd_train}, {"eval", cmd_eval},
-                {"cspace", cmd_cspace},     {"bench", cmd_bench}};
+                {"cspace", cmd_cspace},     {"bench", cmd_bench},
+                {"pil", cmd_pil}};
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
         usage(argc < 2 ? stderr : stdout);
         return argc < 2 ? EXIT_BADARG : 0;

@@ -82,10 +82,13 @@ static float get_f32(buf_t *b)
     return f;
 }
 
-/* Bytes of the header (everything before the weights). */
+/* Bytes of the header (everything before the weights), term by term as tables.h
+ * lists the fields: magic; version, kind, joints, K, functions, size, hashed; lo,
+ * width, q; preset; scenario hash, model, dt, torque_max; 8 learning constants;
+ * queue_len; seed; cycles; PRNG state, inc, spare, has_spare. 188 bytes for J = 2. */
 static size_t header_bytes(void)
 {
-    return 8 + 4 * 6 + 4 * 3 * RLARM_INPUTS + 16 + 4 * 4 + 4 * 8 + 4 + 8 + 4 + 8 + 8 + 4 + 4;
+    return 8 + 4 * 7 + 4 * 3 * RLARM_INPUTS + 16 + 4 * 4 + 4 * 8 + 4 + 8 + 4 + 8 + 8 + 4 + 4;
 }
 
 static void put_header(buf_t *b, const tbl_meta_t *m)

@@ -3,6 +3,14 @@
 
 #include <stddef.h>
 
+/* Unroll the fixed loops of the step (K, inputs, joints: compile-time counts), so
+ * the fast path is straight-line code on the MCU; GCC-only, a no-op elsewhere. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define CTRL_UNROLL _Pragma("GCC unroll 64")
+#else
+#define CTRL_UNROLL
+#endif
+
 /* Finite float test without libm: NaN fails every comparison, infinities fail the
  * bound. */
 static int finite_f(float v)
@@ -61,11 +69,28 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         return CTRL_E_LIMITS;
     c->tab = tab;
     c->lim = *lim;
+    c->path = (tab->format == CTRL_FMT_I16 ? 1u : 0u) | (c->layout.hashed ? 2u : 0u);
     for (int j = 0; j < RLARM_JOINTS; j++) {
         c->in_lo[2 * j] = lim->th_min[j];
         c->in_hi[2 * j] = lim->th_max[j];
         c->in_lo[2 * j + 1] = -lim->rate_max;
         c->in_hi[2 * j + 1] = lim->rate_max;
+    }
+    for (int i = 0; i < RLARM_INPUTS; i++) {
+        /* (x - lo) * scale is monotonic in x: its ends bound every accepted input's. */
+        const float u0 = (c->in_lo[i] - c->layout.lo[i]) * c->layout.scale[i];
+        const float u1 = (c->in_hi[i] - c->layout.lo[i]) * c->layout.scale[i];
+        if (!(u0 >= -1073741824.0f && u1 <= 1073741824.0f))
+            return CTRL_E_LIMITS;
+        union {
+            float f;
+            uint32_t u;
+        } h;
+        c->in_mid[i] = 0.5f * (c->in_lo[i] + c->in_hi[i]);
+        h.f = 0.5f * (c->in_hi[i] - c->in_lo[i]);
+        c->in_half_bits[i] = h.u;
+        c->top[i] = (int32_t)((c->layout.q[i] - 1u) * (uint32_t)RLARM_CMAC_K);
+        c->qm[i] = c->layout.q[i] - 1u;
     }
 #if RLARM_CTRL_LEARN
     c->w = NULL;
@@ -86,39 +111,35 @@ void ctrl_reset(ctrl_instance_t *c)
 #endif
 }
 
-/* The fault flags of input x: a fixed loop of comparisons, no early exit. */
-static uint32_t check_input(const ctrl_instance_t *c, const float x[RLARM_INPUTS])
+/* The fault flags of input x. Fast path: for each input, the bits of
+ * |x - centre| (sign cleared) compared as an unsigned integer with the bits of
+ * the half-width: for non-negative floats the bit order is the numeric order,
+ * and NaN and infinity lie above every finite half-width, so one integer compare
+ * accepts exactly the finite x with |x - centre| <= half-width (float arithmetic).
+ * The two flags are told apart only on the fault path. */
+static inline uint32_t check_input(const ctrl_instance_t *c, const float x[RLARM_INPUTS])
 {
-    uint32_t nonfinite = 0, range = 0;
+    uint32_t out = 0;
+    CTRL_UNROLL
     for (int i = 0; i < RLARM_INPUTS; i++) {
+        union {
+            float f;
+            uint32_t u;
+        } d;
+        d.f = x[i] - c->in_mid[i];
+        out |= (uint32_t)((d.u & 0x7FFFFFFFu) > c->in_half_bits[i]);
+    }
+    if (!out)
+        return 0;
+    uint32_t nonfinite = 0;
+    for (int i = 0; i < RLARM_INPUTS; i++)
         nonfinite |= (uint32_t)!finite_f(x[i]);
-        range |= (uint32_t)!(x[i] >= c->in_lo[i] && x[i] <= c->in_hi[i]);
-    }
-    return (nonfinite ? CTRL_FAULT_NONFINITE : 0u) | (range ? CTRL_FAULT_RANGE : 0u);
+    return nonfinite ? CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE : CTRL_FAULT_RANGE;
 }
 
-/* Function f at the tiles: float32 in tiling order from 0.0f (as cmac_read), or
- * the exact int32 sum of the int16 weights times the scale. */
-static float table_sum(const ctrl_tables_t *tab, int f, const uint32_t tiles[RLARM_CMAC_K])
+/* Saturate a torque to [-tmax, tmax]; NaN passes through (the callers test it). */
+static inline float saturate(float t, float tmax)
 {
-    if (tab->format == CTRL_FMT_F32) {
-        const float *w = tab->f32[f];
-        float acc = 0.0f;
-        for (int k = 0; k < RLARM_CMAC_K; k++)
-            acc += w[tiles[k]];
-        return acc;
-    }
-    const int16_t *w = tab->i16[f];
-    int32_t acc = 0;
-    for (int k = 0; k < RLARM_CMAC_K; k++)
-        acc += (int32_t)w[tiles[k]];
-    return (float)acc * tab->scale[f];
-}
-
-/* Saturate a torque; NaN sets *bad (the caller then outputs zero). */
-static float saturate(float t, float tmax, uint32_t *bad)
-{
-    *bad |= (uint32_t)!(t == t);
     if (t > tmax)
         return tmax;
     if (t < -tmax)
@@ -136,23 +157,111 @@ static uint32_t fault(ctrl_instance_t *c, uint32_t flags, float tau[RLARM_JOINTS
     return flags;
 }
 
-uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS])
+/* The K tiles of x (see rlarm_ctrl.h, step 2), for a constant `hashed`. The fine
+ * cell is clamped to K * (q - 1), the first fine cell of the last element: every
+ * tiling then gives (f + k) / K <= q - 1 with no further clamp, the same elements
+ * as cmac_tiles' min((f + k) / K, q - 1) on its f clamped to K * q - 1. */
+static inline __attribute__((always_inline)) void tiles_fast(const ctrl_instance_t *c,
+                                                             const float x[RLARM_INPUTS],
+                                                             uint32_t tiles[RLARM_CMAC_K],
+                                                             int hashed)
 {
-    uint32_t tiles[RLARM_CMAC_K], bad = 0;
+    const cmac_layout_t *L = &c->layout;
+    const uint32_t K = (uint32_t)RLARM_CMAC_K;
+    uint32_t f[RLARM_INPUTS];
+    CTRL_UNROLL
+    for (int i = 0; i < RLARM_INPUTS; i++) {
+        int32_t v = (int32_t)((x[i] - L->lo[i]) * L->scale[i]);
+        v = v < 0 ? 0 : v;
+        f[i] = (uint32_t)(v > c->top[i] ? c->top[i] : v);
+    }
+    CTRL_UNROLL
+    for (uint32_t k = 0; k < K; k++) {
+        if (!hashed) {
+            uint32_t cell = k * L->cells;
+            CTRL_UNROLL
+            for (int i = 0; i < RLARM_INPUTS; i++)
+                cell += (f[i] + k) / K * L->stride[i];
+            tiles[k] = cell;
+        } else {
+            uint32_t e[RLARM_INPUTS];
+            CTRL_UNROLL
+            for (int i = 0; i < RLARM_INPUTS; i++)
+                e[i] = (f[i] + k) / K;
+            tiles[k] = cmac_hash(k, e) & (L->size - 1u);
+        }
+    }
+}
+
+void ctrl_tiles(const ctrl_instance_t *c, const float x[RLARM_INPUTS], uint32_t tiles[RLARM_CMAC_K])
+{
+    if (c->layout.hashed)
+        tiles_fast(c, x, tiles, 1);
+    else
+        tiles_fast(c, x, tiles, 0);
+}
+
+/* The greedy step for constant (i16, hashed): the compiler makes one
+ * straight-line body per fast path, with no run-time test of the format. */
+static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t *c,
+                                                                const float x[RLARM_INPUTS],
+                                                                float tau[RLARM_JOINTS],
+                                                                int i16, int hashed)
+{
+    const ctrl_tables_t *tab = c->tab;
+    uint32_t tiles[RLARM_CMAC_K];
     float t[RLARM_JOINTS];
     c->steps++;
     const uint32_t flags = check_input(c, x);
     if (flags)
         return fault(c, flags, tau);
-    cmac_tiles(&c->layout, x, tiles);
-    for (int j = 0; j < RLARM_JOINTS; j++)
-        t[j] = saturate(table_sum(c->tab, RLARM_F_MU(j), tiles), c->lim.torque_max, &bad);
+    tiles_fast(c, x, tiles, hashed);
+    const float tmax = c->lim.torque_max;
+    uint32_t bad = 0;
+    CTRL_UNROLL
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        const int f = RLARM_F_MU(j);
+        float acc;
+        if (i16) {
+            /* the exact int32 sum, one rounding, one product: never NaN (finite scale) */
+            const int16_t *w = tab->i16[f];
+            int32_t sum = 0;
+            CTRL_UNROLL
+            for (int k = 0; k < RLARM_CMAC_K; k++)
+                sum += (int32_t)w[tiles[k]];
+            acc = (float)sum * tab->scale[f];
+        } else {
+            /* cmac_read's order and start value: bit-equal to the host */
+            const float *w = tab->f32[f];
+            acc = 0.0f;
+            CTRL_UNROLL
+            for (int k = 0; k < RLARM_CMAC_K; k++)
+                acc += w[tiles[k]];
+            bad |= (uint32_t)!(acc == acc);
+        }
+        t[j] = saturate(acc, tmax);
+    }
     if (bad)
         return fault(c, CTRL_FAULT_TABLE, tau);
+    CTRL_UNROLL
     for (int j = 0; j < RLARM_JOINTS; j++)
         tau[j] = t[j];
     c->last_fault = 0;
     return 0;
+}
+
+uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS])
+{
+    switch (c->path) {
+    case 0u:
+        return step_path(c, x, tau, 0, 0);
+    case 1u:
+        return step_path(c, x, tau, 1, 0);
+    case 2u:
+        return step_path(c, x, tau, 0, 1);
+    default:
+        return step_path(c, x, tau, 1, 1);
+    }
 }
 
 #if RLARM_CTRL_LEARN
@@ -214,8 +323,10 @@ uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float 
         c->prev_e[i] = e[i];
     c->prev_v = out[RLARM_F_V];
     c->have_prev = 1;
-    for (int j = 0; j < RLARM_JOINTS; j++)
-        t[j] = saturate(t[j], c->lim.torque_max, &bad);
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        bad |= (uint32_t)!(t[j] == t[j]);
+        t[j] = saturate(t[j], c->lim.torque_max);
+    }
     if (bad) {
         c->have_prev = 0;
         learner_reset(l);

@@ -1,0 +1,17 @@
+/* math.h - the few <math.h> names the freestanding core uses, as GCC builtins, for
+ * a RISC-V toolchain installed without a C library (Debian's riscv64-unknown-elf
+ * gcc has no newlib). isfinite and sqrtf become instructions; expf and logf stay
+ * calls, which only the on-line learner and the reward make: the link-only build
+ * links the greedy controller, which needs neither. */
+#ifndef RLARM_RV_MATH_H
+#define RLARM_RV_MATH_H
+#define isfinite(x) __builtin_isfinite(x)
+#define isnan(x) __builtin_isnan(x)
+#define sqrtf(x) __builtin_sqrtf(x)
+#define expf(x) __builtin_expf(x)
+#define logf(x) __builtin_logf(x)
+#define fabsf(x) __builtin_fabsf(x)
+#define floorf(x) __builtin_floorf(x)
+#define INFINITY (__builtin_inff())
+#define NAN (__builtin_nanf(""))
+#endif

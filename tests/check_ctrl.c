@@ -1,0 +1,296 @@
+/* check_ctrl.c - the freestanding controller: tiles, float and int16 sums, safe
+ * output on bad sensors, saturation, init checks. */
+#include <check.h>
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "rlarm_cmac.h"
+#include "rlarm_ctrl.h"
+#include "rlarm_prng.h"
+#include "train.h"
+
+static scenario_t scn;
+static preset_t direct, hashed;
+static float w[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
+static float mu_f32[2][RLARM_CMAC_CAPACITY];
+static int16_t mu_i16[2][RLARM_CMAC_CAPACITY];
+static ctrl_tables_t tf, ti;
+static ctrl_limits_t lim;
+static prng_t g;
+
+/* Weights in [-a, a], mu tables copied function-major (f32) and quantized (i16). */
+static void fill(const cmac_layout_t *L, float a)
+{
+    for (uint32_t i = 0; i < L->size * RLARM_FUNCS; i++)
+        w[i] = a * (2.0f * prng_uniform(&g) - 1.0f);
+    for (int j = 0; j < 2; j++)
+        for (uint32_t c = 0; c < L->size; c++)
+            mu_f32[j][c] = w[c * RLARM_FUNCS + (uint32_t)RLARM_F_MU(j)];
+    memset(&tf, 0, sizeof tf);
+    tf.version = CTRL_TABLES_VERSION;
+    memcpy(tf.lo, L->lo, sizeof tf.lo);
+    memcpy(tf.width, L->width, sizeof tf.width);
+    memcpy(tf.q, L->q, sizeof tf.q);
+    tf.size = L->size;
+    tf.hashed = L->hashed;
+    ti = tf;
+    tf.format = CTRL_FMT_F32;
+    ti.format = CTRL_FMT_I16;
+    for (int j = 0; j < 2; j++) {
+        tf.f32[RLARM_F_MU(j)] = mu_f32[j];
+        ti.i16[RLARM_F_MU(j)] = mu_i16[j];
+        ti.scale[RLARM_F_MU(j)] =
+            ctrl_quantize_i16(w + RLARM_F_MU(j), RLARM_FUNCS, L->size, mu_i16[j]);
+    }
+}
+
+static void setup(void)
+{
+    scn_default(&scn);
+    ck_assert_int_eq(preset_get("case2", &scn, 0, &direct), 0);
+    ck_assert_int_eq(preset_get("case2", &scn, 4096, &hashed), 0);
+    ctrl_limits_default(&lim);
+    prng_seed(&g, 7u, 3u);
+}
+
+/* A random state inside the accepted box (a few exactly on its edges). */
+static void random_state(const ctrl_instance_t *c, int n, float x[RLARM_INPUTS])
+{
+    for (int i = 0; i < RLARM_INPUTS; i++) {
+        const float u = prng_uniform(&g);
+        x[i] = c->in_lo[i] + (c->in_hi[i] - c->in_lo[i]) * u;
+        if (n % 17 == 0)
+            x[i] = (n / 17) % 2 ? c->in_hi[i] : c->in_lo[i];
+    }
+}
+
+/* ctrl_tiles equals cmac_tiles, and the float step equals cmac_read's mu bit for
+ * bit, on direct and hashed layouts. */
+START_TEST(float_equals_cmac_read)
+{
+    const cmac_layout_t *L = _i ? &hashed.layout : &direct.layout;
+    ctrl_instance_t c;
+    fill(L, 5.0f);
+    ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
+    for (int n = 0; n < 20000; n++) {
+        float x[RLARM_INPUTS], tau[2], out[RLARM_FUNCS];
+        uint32_t t1[RLARM_CMAC_K], t2[RLARM_CMAC_K];
+        random_state(&c, n, x);
+        cmac_tiles(L, x, t1);
+        ctrl_tiles(&c, x, t2);
+        ck_assert_mem_eq(t1, t2, sizeof t1);
+        cmac_read(w, t1, out);
+        ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
+        for (int j = 0; j < 2; j++) {
+            const float want = fmaxf(-lim.torque_max, fminf(lim.torque_max, out[RLARM_F_MU(j)]));
+            uint32_t a, b;
+            memcpy(&a, &want, 4);
+            memcpy(&b, &tau[j], 4);
+            if (want != 0.0f) /* +0 and -0 both fine only for a zero sum */
+                ck_assert_uint_eq(a, b);
+            else
+                ck_assert(tau[j] == 0.0f);
+        }
+    }
+}
+END_TEST
+
+/* int16: |mu_i16 - mu_f32| <= K * scale / 2 (plus float rounding of the sums). */
+START_TEST(int16_within_half_step)
+{
+    const cmac_layout_t *L = _i ? &hashed.layout : &direct.layout;
+    ctrl_instance_t cf, ci;
+    fill(L, 4.0f);
+    ck_assert_int_eq(ctrl_init(&cf, &tf, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_init(&ci, &ti, &lim), CTRL_OK);
+    for (int j = 0; j < 2; j++) {
+        /* every stored weight within half a step of its float */
+        const float s = ti.scale[RLARM_F_MU(j)];
+        for (uint32_t c = 0; c < L->size; c++)
+            ck_assert_double_le(fabs((double)mu_i16[j][c] * s - (double)mu_f32[j][c]),
+                                0.5 * s * (1.0 + 1e-3));
+    }
+    for (int n = 0; n < 20000; n++) {
+        float x[RLARM_INPUTS], a[2], b[2];
+        random_state(&cf, n, x);
+        ck_assert_uint_eq(ctrl_step(&cf, x, a), 0u);
+        ck_assert_uint_eq(ctrl_step(&ci, x, b), 0u);
+        for (int j = 0; j < 2; j++) {
+            const double tol = RLARM_CMAC_K * 0.5 * ti.scale[RLARM_F_MU(j)] * (1.0 + 1e-3) + 1e-5;
+            ck_assert_double_le(fabs((double)a[j] - (double)b[j]), tol);
+        }
+    }
+}
+END_TEST
+
+/* The quantizer's definition on hand-made values: round half away from zero,
+ * scale from the largest magnitude, symmetric saturation. */
+START_TEST(quantize_rule)
+{
+    const float v[6] = {32767.0f, -32767.0f, 0.5f, -0.5f, 1.49f, 0.0f};
+    int16_t q[6];
+    const float s = ctrl_quantize_i16(v, 1, 6, q);
+    ck_assert_float_eq(s, 1.0f);
+    ck_assert_int_eq(q[0], 32767);
+    ck_assert_int_eq(q[1], -32767);
+    ck_assert_int_eq(q[2], 1);
+    ck_assert_int_eq(q[3], -1);
+    ck_assert_int_eq(q[4], 1);
+    ck_assert_int_eq(q[5], 0);
+    const float z[2] = {0.0f, 0.0f};
+    ck_assert_float_eq(ctrl_quantize_i16(z, 1, 2, q), 1.0f);
+    ck_assert_int_eq(q[0], 0);
+}
+END_TEST
+
+/* Bad inputs: zero torque, the right flags, counted; a good step clears them. */
+static const struct {
+    int input;
+    float value;
+    uint32_t flags;
+} bad_inputs[] = {
+    {0, NAN, CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE},
+    {1, -NAN, CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE},
+    {2, INFINITY, CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE},
+    {3, -INFINITY, CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE},
+    {0, 1e30f, CTRL_FAULT_RANGE},
+    {0, -1e30f, CTRL_FAULT_RANGE},
+    {1, 3.4e38f, CTRL_FAULT_RANGE},
+    {1, RLARM_CTRL_RATE_MAX * 1.0001f, CTRL_FAULT_RANGE},
+    {3, -RLARM_CTRL_RATE_MAX * 1.0001f, CTRL_FAULT_RANGE},
+    {0, RLARM_CTRL_TH1_MIN - 0.001f, CTRL_FAULT_RANGE},
+    {0, RLARM_CTRL_TH1_MAX + 0.001f, CTRL_FAULT_RANGE},
+    {2, RLARM_CTRL_TH2_MIN - 0.001f, CTRL_FAULT_RANGE},
+    {2, RLARM_CTRL_TH2_MAX + 0.001f, CTRL_FAULT_RANGE},
+};
+
+START_TEST(safe_output)
+{
+    ctrl_instance_t c;
+    fill(&direct.layout, 19.0f);
+    const ctrl_tables_t *t = _i % 2 ? &ti : &tf;
+    ck_assert_int_eq(ctrl_init(&c, t, &lim), CTRL_OK);
+    const int row = _i / 2;
+    float x[RLARM_INPUTS] = {2.6f, 1.0f, 1.0f, -1.0f}, tau[2] = {7.0f, 7.0f};
+    x[bad_inputs[row].input] = bad_inputs[row].value;
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), bad_inputs[row].flags);
+    ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
+    ck_assert_uint_eq(c.faults, 1u);
+    ck_assert_uint_eq(c.last_fault, bad_inputs[row].flags);
+    x[bad_inputs[row].input] = bad_inputs[row].input % 2 ? 0.0f : 1.0f;
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
+    ck_assert_uint_eq(c.last_fault, 0u);
+    ck_assert(isfinite(tau[0]) && isfinite(tau[1]));
+}
+END_TEST
+
+/* Every accepted input, however far outside the CMAC (rates up to the bound, the
+ * margin of the joint box), gives tiles in range and finite, saturated torques. */
+START_TEST(extremes_and_saturation)
+{
+    ctrl_instance_t c;
+    fill(&direct.layout, 40.0f); /* sums up to 160 Nm: saturation certain */
+    ck_assert_int_eq(ctrl_init(&c, _i ? &ti : &tf, &lim), CTRL_OK);
+    int saturated = 0;
+    for (int n = 0; n < 4096; n++) {
+        float x[RLARM_INPUTS], tau[2];
+        uint32_t tiles[RLARM_CMAC_K];
+        for (int i = 0; i < RLARM_INPUTS; i++)
+            x[i] = (n >> i) & 1 ? c.in_hi[i] : c.in_lo[i];
+        if (n >= 16)
+            random_state(&c, n, x);
+        ctrl_tiles(&c, x, tiles);
+        for (int k = 0; k < RLARM_CMAC_K; k++)
+            ck_assert_uint_lt(tiles[k], direct.layout.size);
+        ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
+        for (int j = 0; j < 2; j++) {
+            ck_assert(isfinite(tau[j]));
+            ck_assert_float_le(fabsf(tau[j]), lim.torque_max);
+            saturated += fabsf(tau[j]) == lim.torque_max;
+        }
+    }
+    ck_assert_int_gt(saturated, 100);
+}
+END_TEST
+
+/* A NaN in a float table: zero torque and CTRL_FAULT_TABLE, never NaN out. */
+START_TEST(nan_table)
+{
+    ctrl_instance_t c;
+    fill(&direct.layout, 1.0f);
+    const float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f};
+    uint32_t tiles[RLARM_CMAC_K];
+    ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
+    ctrl_tiles(&c, x, tiles);
+    mu_f32[1][tiles[2]] = NAN;
+    float tau[2];
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
+    ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
+}
+END_TEST
+
+/* ctrl_init refuses inconsistent descriptors and limits. */
+START_TEST(init_checks)
+{
+    ctrl_instance_t c;
+    ctrl_tables_t t;
+    ctrl_limits_t l;
+    fill(&direct.layout, 1.0f);
+    t = tf;
+    t.hashed = 1;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_HASHED);
+    t = tf;
+    t.size = 1000; /* hashed, not a power of two */
+    t.hashed = 1;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_LAYOUT);
+    t = tf;
+    t.f32[RLARM_F_MU(1)] = NULL;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
+    t = tf;
+    t.format = 7;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
+    t = ti;
+    t.scale[RLARM_F_MU(0)] = NAN;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
+    t = tf;
+    t.version = CTRL_TABLES_VERSION + 1;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
+    l = lim;
+    l.rate_max = INFINITY;
+    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
+    l = lim;
+    l.th_min[0] = l.th_max[0] + 1.0f;
+    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
+    l = lim;
+    l.rate_max = 1e30f; /* fine cells would overflow */
+    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
+    l = lim;
+    l.torque_max = 0.0f;
+    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
+    ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
+}
+END_TEST
+
+Suite *ctrl_suite(void);
+
+Suite *ctrl_suite(void)
+{
+    Suite *s = suite_create("ctrl");
+    TCase *core = tcase_create("core");
+    tcase_add_checked_fixture(core, setup, NULL);
+    tcase_set_timeout(core, 60);
+    tcase_add_loop_test(core, float_equals_cmac_read, 0, 2);
+    tcase_add_loop_test(core, int16_within_half_step, 0, 2);
+    tcase_add_test(core, quantize_rule);
+    suite_add_tcase(s, core);
+    TCase *limits = tcase_create("limits");
+    tcase_add_checked_fixture(limits, setup, NULL);
+    tcase_add_loop_test(limits, safe_output, 0,
+                        2 * (int)(sizeof bad_inputs / sizeof bad_inputs[0]));
+    tcase_add_loop_test(limits, extremes_and_saturation, 0, 2);
+    tcase_add_test(limits, nan_table);
+    tcase_add_test(limits, init_checks);
+    suite_add_tcase(s, limits);
+    return s;
+}

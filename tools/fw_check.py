@@ -1,0 +1,248 @@
+#!/usr/bin/env python3
+"""fw_check - the firmware tests of `make check` (check-fw).
+
+    fw_check.py --build DIR --rlarm RLARM --qemu QEMU --make MAKE DIRECT.bin HASHED.bin
+
+ 1. export round trip: for both tables files and both formats, the generated
+    header compiled into a host probe (firmware/test/export_probe.c) gives back
+    every table value: float32 bit for bit, int16 equal to this tool's
+    quantization and within half a step of the float; and the probe's
+    controller gives numpy's CMAC read of mu (float: equal; int16: within K half
+    steps) at random states.
+ 2. layout mismatch: headers made for another layout must NOT compile
+    (firmware/test/layout_probe.c with arm-none-eabi-gcc): K = 8 tables against
+    the K = 4 firmware, a size edited in the header, a pinned
+    RLARM_EXPECT_LAYOUT_ID of another layout; the right pin compiles.
+ 3. the Cortex-M4F images and the RISC-V link of the same sources build.
+ 4. no hosted symbol: the controller's objects (ctrl.o, cmac.o) have no
+    undefined symbol but each other's and memcpy/memset, and no image defines
+    or references malloc, free, printf and friends.
+ 5. processor in the loop: `rlarm pil` with each image under qemu (skipped with
+    a message when qemu-system-arm is missing).
+"""
+
+import argparse
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rlarm_export  # noqa: E402
+from rlarm_tables import Tables, write_tables  # noqa: E402
+
+ARM_CC = ["arm-none-eabi-gcc", "-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",
+          "-mfpu=fpv4-sp-d16"]
+STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wconversion",
+          "-Wdouble-promotion", "-ffp-contract=off", "-Iinclude"]
+HOSTED = {"malloc", "free", "calloc", "realloc", "printf", "sprintf", "snprintf", "puts",
+          "fopen", "fwrite", "fprintf", "_sbrk", "_write", "_read", "_open", "_close",
+          "_exit", "exit", "abort", "__assert_func", "_impure_ptr", "atexit"}
+FAILS = []
+
+
+def check(ok, what):
+    print("fw_check: %s: %s" % ("ok  " if ok else "FAIL", what))
+    if not ok:
+        FAILS.append(what)
+
+
+def run(cmd, **kw):
+    return subprocess.run(cmd, capture_output=True, text=True, **kw)
+
+
+def f2u(a):
+    return np.asarray(a, np.float32).view(np.uint32)
+
+
+def round_trip(tables_path, fmt, tmp):
+    t = Tables.load(tables_path)
+    d = os.path.join(tmp, "rt_%s_%d" % (fmt, t.size))
+    os.makedirs(d)
+    r = run([sys.executable, "tools/rlarm_export.py", tables_path, "-o",
+             os.path.join(d, "rlarm_tables_gen.h"), "--format", fmt, "--functions", "mu,v"])
+    check(r.returncode == 0, "export %s %s" % (tables_path, fmt))
+    exe = os.path.join(d, "probe")
+    r = run(["gcc"] + STRICT + ["-O2", "-I" + d, "firmware/test/export_probe.c",
+                                "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o", exe, "-lm"])
+    check(r.returncode == 0, "probe compiles with the %s header%s" % (
+        fmt, "" if r.returncode == 0 else "\n" + r.stderr[-2000:]))
+    if r.returncode:
+        return
+    # random states inside the accepted box, and a few bad ones
+    rng = random.Random(5)
+    lo = np.array([0.6854, -100.0, -2.4562, -100.0], np.float32)
+    hi = np.array([5.5978, 100.0, 2.4562, 100.0], np.float32)
+    X = np.array([[rng.uniform(lo[i], hi[i]) if rng.random() > 0.5 else
+                   rng.uniform(-13, 13) if i % 2 else rng.uniform(lo[i], hi[i])
+                   for i in range(4)] for _ in range(3000)], np.float32)
+    text = "\n".join(" ".join("%08x" % v for v in f2u(x)) for x in X) + "\n"
+    r = run([exe], input=text)
+    check(r.returncode == 0, "probe runs")
+    lines = r.stdout.splitlines()
+    head = lines[0].split()
+    check(int(head[1]) == t.size and int(head[2]) == t.hashed and
+          int(head[4], 16) == rlarm_export.layout_id(t) and int(head[5], 16) == t.crc,
+          "%s %s: header layout, layout id and source CRC-32 as the file" % (tables_path, fmt))
+    tabs = {}
+    taus = []
+    for line in lines[1:]:
+        p = line.split()
+        if p[0] == "f32":
+            tabs[int(p[1])] = (None, np.array([int(v, 16) for v in p[2:]], np.uint32))
+        elif p[0] == "i16":
+            scale = np.uint32(int(p[2], 16)).view(np.float32)
+            tabs[int(p[1])] = (scale, np.array([int(v) for v in p[3:]], np.int64))
+        elif p[0] == "tau":
+            taus.append((int(p[1], 16), int(p[2], 16), int(p[3], 16)))
+    check(sorted(tabs) == [0, 1, 2], "%s %s: V, mu1, mu2 exported" % (tables_path, fmt))
+    for f, (scale, vals) in sorted(tabs.items()):
+        col = t.w[:, f]
+        if scale is None:
+            check(np.array_equal(vals, f2u(col)), "%s f32 table %d bit-equal" % (tables_path, f))
+        else:
+            q, sd = rlarm_export.quantize(col)
+            err = np.abs(vals * np.float64(scale) - col.astype(np.float64))
+            check(np.array_equal(vals, q.astype(np.int64)) and np.float32(sd) == scale and
+                  float(err.max()) <= 0.5 * sd * (1 + 1e-3),
+                  "%s i16 table %d: integers as quantized, max error %.3g <= half step %.3g"
+                  % (tables_path, f, float(err.max()), 0.5 * sd))
+    # the controller against numpy's CMAC
+    check(len(taus) == len(X), "probe stepped every state")
+    out = t.read(X)
+    good = np.all((X >= lo) & (X <= hi), axis=1)
+    worst, bad = 0.0, 0
+    for n, (a, b, fl) in enumerate(taus):
+        tau = np.array([a, b], np.uint32).view(np.float32)
+        if not good[n]:
+            bad += fl == 0 or np.any(tau != 0)
+            continue
+        want = np.clip(out[n, 1:3], -20.0, 20.0)
+        if fmt == "f32":
+            bad += fl != 0 or np.any(tau != want)
+        else:
+            e = float(np.max(np.abs(tau.astype(np.float64) - want)))
+            tol = max(float(tabs[f][0]) for f in (1, 2)) * 0.5 * t.K * (1 + 1e-3) + 1e-5
+            worst = max(worst, e)
+            bad += fl != 0 or e > tol
+    check(bad == 0, "%s %s: controller = numpy CMAC at %d states%s" % (
+        tables_path, fmt, len(X), "" if fmt == "f32" else " (worst %.3g Nm)" % worst))
+
+
+def compile_fails(header_dir, defs, tmp):
+    r = run(ARM_CC + STRICT + ["-I" + header_dir] + defs +
+            ["-c", "firmware/test/layout_probe.c", "-o", os.path.join(tmp, "probe.o")])
+    return r.returncode != 0, r.stderr
+
+
+def layout_mismatch(direct_path, tmp):
+    t = Tables.load(direct_path)
+    # K = 8 tables of a small layout
+    d8 = os.path.join(tmp, "k8")
+    os.makedirs(d8)
+    size = 8 * 4 * 4 * 2 * 3
+    write_tables(os.path.join(d8, "k8.bin"), K=8, lo=[0, -12, -2, -12], width=[1, 4, 1, 4],
+                 q=[4, 4, 2, 3], size=size, weights=np.zeros((size, 5), np.float32))
+    run([sys.executable, "tools/rlarm_export.py", os.path.join(d8, "k8.bin"), "-o",
+         os.path.join(d8, "rlarm_tables_gen.h")])
+    failed, err = compile_fails(d8, [], tmp)
+    check(failed and "tables_K_matches_config" in err,
+          "a K = 8 header does not compile against the K = 4 firmware")
+    # the real header compiles; pinned to its own layout it compiles; pinned to another, not
+    dr = os.path.join(tmp, "real")
+    os.makedirs(dr)
+    run([sys.executable, "tools/rlarm_export.py", direct_path, "-o",
+         os.path.join(dr, "rlarm_tables_gen.h"), "--format", "i16"])
+    failed, err = compile_fails(dr, [], tmp)
+    check(not failed, "the matching header compiles%s" % (err[-500:] if failed else ""))
+    lid = rlarm_export.layout_id(t)
+    failed, _ = compile_fails(dr, ["-DRLARM_EXPECT_LAYOUT_ID=0x%08xu" % lid], tmp)
+    check(not failed, "pinned to its own layout id it compiles")
+    failed, err = compile_fails(dr, ["-DRLARM_EXPECT_LAYOUT_ID=0x%08xu" % (lid ^ 1)], tmp)
+    check(failed and "another CMAC layout" in err, "pinned to another layout id it does not")
+    failed, err = compile_fails(dr, ["-DRLARM_CMAC_K=8"], tmp)
+    check(failed and "tables_K_matches_config" in err, "a K = 8 firmware rejects the K = 4 header")
+    # a header whose size was edited
+    h = open(os.path.join(dr, "rlarm_tables_gen.h")).read()
+    h = h.replace("#define RLARM_TABLES_SIZE %du" % t.size, "#define RLARM_TABLES_SIZE %du" % (t.size // 2))
+    de = os.path.join(tmp, "edited")
+    os.makedirs(de)
+    open(os.path.join(de, "rlarm_tables_gen.h"), "w").write(h)
+    failed, err = compile_fails(de, [], tmp)
+    check(failed and "tables_size_consistent" in err, "a header with an edited size does not compile")
+
+
+def hosted_symbols(fw_dir):
+    for v in ("f32", "i16"):
+        objs = [os.path.join(fw_dir, v, "obj/firmware", p) for p in ("ctrl/ctrl.o", "core/cmac.o")]
+        r = run(["arm-none-eabi-nm", "-u"] + objs)
+        und = {l.split()[-1] for l in r.stdout.splitlines() if l.strip() and not l.endswith(":")}
+        extra = und - {"cmac_layout_init", "cmac_hash", "cmac_tiles", "cmac_read", "memcpy", "memset"}
+        check(r.returncode == 0 and not extra,
+              "%s: ctrl.o and cmac.o need no hosted symbol (undefined: %s)" % (v, sorted(und)))
+        r = run(["arm-none-eabi-nm", os.path.join(fw_dir, v, "rlarm_fw.elf")])
+        names = {l.split()[-1] for l in r.stdout.splitlines() if l.strip()}
+        check(r.returncode == 0 and not (names & HOSTED),
+              "%s image links no malloc/free/printf/syscall (%s)" % (v, sorted(names & HOSTED)))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--rlarm", required=True)
+    ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--make", default="make")
+    ap.add_argument("tables", nargs=2, help="direct and hashed tables files")
+    a = ap.parse_args()
+    direct, hashed = a.tables
+    with tempfile.TemporaryDirectory() as tmp:
+        for path in (direct, hashed):
+            for fmt in ("f32", "i16"):
+                round_trip(path, fmt, tmp)
+        layout_mismatch(direct, tmp)
+    mk = a.make.split()
+    fw = {}
+    for name, path in (("direct", direct), ("hashed", hashed)):
+        fw[name] = os.path.join(os.path.dirname(path), "fw")
+        r = run(mk + ["--no-print-directory", "firmware", "EXPORT_TABLES=" + path, "FW=" + fw[name]])
+        check(r.returncode == 0, "make firmware (%s tables)%s" % (
+            name, "" if r.returncode == 0 else "\n" + r.stdout[-1500:] + r.stderr[-1500:]))
+        if r.returncode == 0:
+            print("\n".join(l for l in r.stdout.splitlines() if l.startswith(("==", "flash", "RAM", "stack"))))
+    r = run(mk + ["--no-print-directory", "firmware-riscv", "EXPORT_TABLES=" + direct, "FW=" + fw["direct"]])
+    check(r.returncode == 0, "make firmware-riscv: the same sources link for RV32IMAFC%s" % (
+        "" if r.returncode == 0 else "\n" + r.stderr[-1500:]))
+    r = run(mk + ["--no-print-directory", "firmware-learn", "EXPORT_TABLES=" + hashed, "FW=" + fw["hashed"]])
+    check(r.returncode == 0, "make firmware-learn (on-line learning image, hashed 4096 cells)%s" % (
+        "" if r.returncode == 0 else "\n" + r.stderr[-1500:]))
+    for name in fw:
+        hosted_symbols(fw[name])
+    if shutil.which(a.qemu) is None:
+        print("fw_check: SKIPPED processor-in-the-loop: %s not found (sh tools/deps.sh pil)" % a.qemu)
+    else:
+        jobs = []
+        for name, path in (("direct", direct), ("hashed", hashed)):
+            for fmt in ("f32", "i16"):
+                cmd = [a.rlarm, "pil", "--tables", path, "--format", fmt, "--firmware",
+                       os.path.join(fw[name], fmt, "rlarm_fw.elf"), "--qemu", a.qemu]
+                jobs.append((name, fmt, subprocess.Popen(cmd, stdout=subprocess.PIPE,
+                                                          stderr=subprocess.STDOUT, text=True)))
+                if len(jobs) % 2 == 0:  # two at a time: the machine has two cores
+                    for j in jobs[-2:]:
+                        j[2].wait()
+        for name, fmt, p in jobs:
+            out, _ = p.communicate()
+            print(out.rstrip())
+            check(p.returncode == 0, "PIL agreement, %s tables, %s" % (name, fmt))
+    if FAILS:
+        print("fw_check: %d FAILED" % len(FAILS))
+        sys.exit(1)
+    print("fw_check: all passed")
+
+
+if __name__ == "__main__":
+    main()
