@@ -104,9 +104,11 @@ float learner_td_error(const learner_t *l, float r, float v, float v_next, int t
     return r + (terminal ? 0.0f : l->p.gamma * v_next) - v;
 }
 
+/* Two selects, which compile to maxss/minss (no branch); NaN gives lo. */
 static float clampf(float x, float lo, float hi)
 {
-    return x < lo ? lo : (x > hi ? hi : x);
+    const float a = x > lo ? x : lo;
+    return a < hi ? a : hi;
 }
 
 /* Eqs. 6 and 10 for one queued visit with trace factor d = lambda^j. The steps are
