@@ -72,7 +72,7 @@ typedef struct {
 } learner_t;
 
 /* alpha = beta = 0.1, lambda = 0.5, gamma = 0.95, sigma_init = 10, queue 5
- * (Section 8.1); sigma in [1, 10] Nm and |mu| <= 20 Nm (ours, see README). */
+ * (Section 8.1); sigma in [0.5, 10] Nm and |mu| <= 20 Nm (ours, measured in README). */
 void learner_default_params(learner_params_t *p);
 
 /* LEARNER_OK, or the LEARNER_E_* code of the first field out of range. */

@@ -11,7 +11,7 @@ void learner_default_params(learner_params_t *p)
     p->lambda = 0.5f;
     p->gamma = 0.95f;
     p->sigma_init = 10.0f;
-    p->sigma_min = 1.0f;
+    p->sigma_min = 0.5f;
     p->sigma_max = 10.0f;
     p->mu_max = 20.0f;
     p->queue_len = 5u;
