@@ -65,8 +65,22 @@ uint32_t cmac_weights(const cmac_layout_t *L);
 void cmac_tiles(const cmac_layout_t *L, const float x[RLARM_INPUTS],
                 uint32_t tiles[RLARM_CMAC_K]);
 
-/* The hash of tiling k's elements (see above); unmasked. */
-uint32_t cmac_hash(uint32_t k, const uint32_t elem[RLARM_INPUTS]);
+/* The hash of tiling k's elements (see above); unmasked. Defined here, inline, so
+ * that the controller's straight-line step inlines it too. */
+static inline uint32_t cmac_hash(uint32_t k, const uint32_t elem[RLARM_INPUTS])
+{
+    uint32_t h = 2166136261u;
+    h = (h ^ k) * 16777619u;
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        h = (h ^ elem[i]) * 16777619u;
+    /* murmur3's fmix32: every input bit affects every output bit */
+    h ^= h >> 16;
+    h *= 0x85ebca6bu;
+    h ^= h >> 13;
+    h *= 0xc2b2ae35u;
+    h ^= h >> 16;
+    return h;
+}
 
 /* out[f] = sum over the K tiles of w[tile * RLARM_FUNCS + f], for every function f,
  * summed in tiling order 0..K-1 (the controller sums in the same order, so host

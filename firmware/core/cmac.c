@@ -54,26 +54,6 @@ static uint32_t fine_cell(const cmac_layout_t *L, int i, float x)
     return (uint32_t)u;
 }
 
-/* murmur3's fmix32: every input bit affects every output bit. */
-static uint32_t fmix32(uint32_t h)
-{
-    h ^= h >> 16;
-    h *= 0x85ebca6bu;
-    h ^= h >> 13;
-    h *= 0xc2b2ae35u;
-    h ^= h >> 16;
-    return h;
-}
-
-uint32_t cmac_hash(uint32_t k, const uint32_t elem[RLARM_INPUTS])
-{
-    uint32_t h = 2166136261u;
-    h = (h ^ k) * 16777619u;
-    for (int i = 0; i < RLARM_INPUTS; i++)
-        h = (h ^ elem[i]) * 16777619u;
-    return fmix32(h);
-}
-
 void cmac_tiles(const cmac_layout_t *L, const float x[RLARM_INPUTS],
                 uint32_t tiles[RLARM_CMAC_K])
 {
