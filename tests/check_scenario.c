@@ -214,6 +214,42 @@ START_TEST(test_default_file_is_default)
 }
 END_TEST
 
+/* A NUL byte or an overlong line is refused, never silently cut short; a scenario
+ * with no room for a start is refused (training would search for one for ever). */
+START_TEST(test_bad_lines_and_no_room)
+{
+    scenario_t s, before;
+    char path[64], err[256];
+    scn_default(&s);
+    before = s;
+    strcpy(path, "/tmp/rlarm_scn_XXXXXX");
+    int fd = mkstemp(path);
+    ck_assert_int_ge(fd, 0);
+    static const char nul[] = "tol = 0.05\0 # the rest is hidden\ndt = 0.04\n";
+    ck_assert_int_eq((int)write(fd, nul, sizeof nul - 1), (int)(sizeof nul - 1));
+    close(fd);
+    ck_assert_int_eq(scn_load(&s, path, err, sizeof err), -1);
+    ck_assert_ptr_nonnull(strstr(err, ":1: line: holds a NUL byte"));
+    unlink(path);
+    char text[700];
+    memset(text, ' ', sizeof text);
+    memcpy(text, "tol = 0.05", 10);
+    text[sizeof text - 2] = '\n';
+    text[sizeof text - 1] = '\0';
+    write_tmp(path, text);
+    ck_assert_int_eq(scn_load(&s, path, err, sizeof err), -1);
+    ck_assert_ptr_nonnull(strstr(err, ":1: line: longer than"));
+    unlink(path);
+    /* a joint box so small around an IK solution that every start is already at D */
+    write_tmp(path, "tol = 0.2\ntheta1_min = 3.0\ntheta1_max = 3.3\ntheta2_min = -1.0\n"
+                    "theta2_max = -0.7\n");
+    ck_assert_int_eq(scn_load(&s, path, err, sizeof err), -1);
+    ck_assert_ptr_nonnull(strstr(err, "free starts"));
+    unlink(path);
+    ck_assert(memcmp(&s, &before, sizeof s) == 0);
+}
+END_TEST
+
 Suite *scenario_suite(void);
 
 Suite *scenario_suite(void)
@@ -224,6 +260,7 @@ Suite *scenario_suite(void)
     tcase_add_test(tc, test_load_good);
     tcase_add_test(tc, test_load_partial);
     tcase_add_test(tc, test_default_file_is_default);
+    tcase_add_test(tc, test_bad_lines_and_no_room);
     tcase_add_test(tc, test_hash);
     suite_add_tcase(su, tc);
     TCase *bad = tcase_create("bad files");

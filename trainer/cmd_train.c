@@ -1,5 +1,6 @@
 /* cmd_train.c - `rlarm train`: cycles of trials, the cycle log, checkpoints, resume. */
 #include <errno.h>
+#include <glob.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -181,6 +182,20 @@ static int save(run_t *r, const char *path, uint32_t kind, uint32_t cycles)
     return 0;
 }
 
+/* Remove the temporary files of tbl_save (NAME.tmp.PID) that a killed run left in
+ * the run folder: the files they were to replace are intact (the rename never came). */
+static void remove_stale_temps(const char *dir)
+{
+    char pattern[1100];
+    glob_t g;
+    snprintf(pattern, sizeof pattern, "%s/*.bin.tmp.*", dir);
+    if (glob(pattern, 0, NULL, &g) != 0)
+        return;
+    for (size_t i = 0; i < g.gl_pathc; i++)
+        (void)unlink(g.gl_pathv[i]);
+    globfree(&g);
+}
+
 /* Keep the log's header and its first `cycles` rows, atomically: the rows after the
  * checkpoint are run again and would otherwise appear twice. */
 static int truncate_log(const char *path, uint32_t cycles)
@@ -211,32 +226,6 @@ static int truncate_log(const char *path, uint32_t cycles)
                -1;
     }
     return 0;
-}
-
-/* Training draws its starts uniformly from the joint box until one is collision-free
- * and away from D (trainer_random_start): a scenario with (almost) no such room would
- * make it loop for ever. Require at least 1% of a 50 x 50 grid over the box.
- * (A whole-scenario check that belongs in scn_validate; here until it moves there.) */
-#define ROOM_GRID 50
-#define ROOM_MIN 25
-static int check_room(const scenario_t *s, const char *file)
-{
-    int free_n = 0;
-    for (int i = 0; i < ROOM_GRID; i++)
-        for (int j = 0; j < ROOM_GRID; j++) {
-            const double th[2] = {
-                s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (i + 0.5) / ROOM_GRID,
-                s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (j + 0.5) / ROOM_GRID};
-            rl_event_t ev;
-            free_n += !arm_collides(s, th, &ev) && !arm_at_dest(s, th);
-        }
-    if (free_n >= ROOM_MIN)
-        return 0;
-    return cli_error(CMD, "%s: theta1_min..theta2_max, obstacle, dest, tol: only %d of %d "
-                          "configurations on a grid are free starts (collision-free, away from "
-                          "dest; allowed: at least %d)",
-                     file ? file : "the scenario", free_n, ROOM_GRID * ROOM_GRID, ROOM_MIN),
-           -1;
 }
 
 static int setup_new(run_t *r)
@@ -291,9 +280,11 @@ static int setup_resume(run_t *r, uint32_t *done)
     trainer_init(&r->t, &r->scn, &r->preset, weights, m.seed, 0);
     r->t.prng = m.prng;
     *done = m.cycles;
-    if (m.cycles >= (uint32_t)r->o.cycles)
-        return cli_error(CMD, "--cycles: the checkpoint already has %u cycles; ask for more",
-                         m.cycles), -1;
+    /* == --cycles: the run was killed after its last checkpoint, before tables.bin */
+    if (m.cycles > (uint32_t)r->o.cycles)
+        return cli_error(CMD, "--cycles: the checkpoint already has %u cycles (allowed: at "
+                              "least that)", m.cycles), -1;
+    remove_stale_temps(r->dir);
     return truncate_log(r->log_path, m.cycles);
 }
 
@@ -355,11 +346,11 @@ int cmd_train(int argc, char **argv)
         r.scn.model = strcmp(r.o.model, "rigid") ? ARM_MODEL_PAPER : ARM_MODEL_RIGID;
     if (scn_validate(&r.scn, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
-    if (check_room(&r.scn, r.o.scenario) != 0)
-        return EXIT_BADARG;
     set_paths(&r);
     if (r.o.resume ? setup_resume(&r, &done) : setup_new(&r))
         return EXIT_BADARG;
+    if (done == (uint32_t)r.o.cycles) /* all trained: the tables are the checkpoint's state */
+        return save(&r, r.tables_path, TBL_KIND_TABLES, done) ? 1 : 0;
     if (make_dirs(r.dir) != 0)
         return cli_error(CMD, "%s: cannot create: %s", r.dir, strerror(errno)), 1;
     FILE *log = fopen(r.log_path, r.o.resume ? "a" : "w");

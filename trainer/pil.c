@@ -154,7 +154,8 @@ static int fw_send(pil_ctx_t *c, const char *text)
 }
 
 /* Parse the words of line after prefix: n fields, each "KEY=HEX" or "HEX" (key given
- * as "" when bare), hexadecimal with at most 8 digits. 0 on an exact match. */
+ * as "" when bare), hexadecimal with at most 8 digits. Further space-separated words
+ * may follow (the banner carries more than the host checks). 0 on a match. */
 static int parse_hex_fields(const char *line, const char *prefix, const char *const keys[],
                             int n, uint32_t out[])
 {
@@ -178,7 +179,7 @@ static int parse_hex_fields(const char *line, const char *prefix, const char *co
         out[k] = (uint32_t)v;
         p = end;
     }
-    return *p == '\0' || *p == '\n' ? 0 : -1;
+    return *p == '\0' || *p == '\n' || *p == ' ' ? 0 : -1;
 }
 
 static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v)

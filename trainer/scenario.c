@@ -216,10 +216,36 @@ static int check_dest(const scenario_t *s, scn_fail_t *e)
                 s->dest[0], s->dest[1]);
 }
 
+/* Room to train: enough collision-free starts away from D on a coarse grid of the
+ * joint box (training draws starts by rejection and would never find one). */
+#define ROOM_GRID 50
+#define ROOM_MIN 25
+
+static int check_room(const scenario_t *s, scn_fail_t *e)
+{
+    const unsigned inv = BIT(F_TH1MIN) | BIT(F_TH1MAX) | BIT(F_TH2MIN) | BIT(F_TH2MAX) |
+                         BIT(F_DEST) | BIT(F_TOL);
+    int free_n = 0;
+    for (int i = 0; i < ROOM_GRID; i++)
+        for (int j = 0; j < ROOM_GRID; j++) {
+            const double th[2] = {
+                s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (i + 0.5) / ROOM_GRID,
+                s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (j + 0.5) / ROOM_GRID};
+            rl_event_t ev;
+            free_n += !arm_collides(s, th, &ev) && !arm_at_dest(s, th);
+        }
+    if (free_n >= ROOM_MIN)
+        return 0;
+    return fail(e, F_OBS, inv,
+                "only %d of %d configurations on a grid are free starts (collision-free, away "
+                "from dest; allowed: at least %d)",
+                free_n, ROOM_GRID * ROOM_GRID, ROOM_MIN);
+}
+
 static int validate(const scenario_t *s, scn_fail_t *e)
 {
     if (check_ranges(s, e) != 0 || check_timing(s, e) != 0 || check_limits(s, e) != 0 ||
-        check_dest(s, e) != 0)
+        check_dest(s, e) != 0 || check_room(s, e) != 0)
         return -1;
     return 0;
 }
@@ -397,21 +423,28 @@ static int blame_line(const scn_reader_t *r, const scn_fail_t *e)
     return line != 0 ? line : r->line;
 }
 
+/* getline, not fgets: it reports the true length, so that a NUL byte or an overlong
+ * line is refused instead of silently cutting the line short. */
 static int read_file(scn_reader_t *r, FILE *fp, scn_fail_t *e)
 {
-    char buf[SCN_LINE_MAX];
-    while (fgets(buf, sizeof buf, fp) != NULL) {
+    char *buf = NULL;
+    size_t cap = 0;
+    ssize_t n;
+    int rc = 0;
+    while (rc == 0 && (n = getline(&buf, &cap, fp)) >= 0) {
         r->line++;
-        size_t n = strlen(buf);
-        if (n + 1 == sizeof buf && buf[n - 1] != '\n' && !feof(fp))
-            return fail(e, F_COUNT, 0, "longer than %d characters (allowed: shorter)",
-                        SCN_LINE_MAX - 2);
-        if (read_line(r, buf, e) != 0)
-            return -1;
+        if ((size_t)n > SCN_LINE_MAX - 2)
+            rc = fail(e, F_COUNT, 0, "longer than %d characters (allowed: shorter)",
+                      SCN_LINE_MAX - 2);
+        else if (memchr(buf, '\0', (size_t)n) != NULL)
+            rc = fail(e, F_COUNT, 0, "holds a NUL byte (allowed: text)");
+        else
+            rc = read_line(r, buf, e);
     }
-    if (ferror(fp))
-        return fail(e, F_COUNT, 0, "read error: %s", strerror(errno));
-    return 0;
+    if (rc == 0 && ferror(fp))
+        rc = fail(e, F_COUNT, 0, "read error: %s", strerror(errno));
+    free(buf);
+    return rc;
 }
 
 int scn_load(scenario_t *s, const char *path, char *err, size_t errlen)

@@ -237,7 +237,7 @@ static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t 
             CTRL_UNROLL
             for (int k = 0; k < RLARM_CMAC_K; k++)
                 acc += w[tiles[k]];
-            bad |= (uint32_t)!(acc == acc);
+            bad |= (uint32_t)!finite_f(acc); /* NaN or an overflowing sum: a bad table */
         }
         t[j] = saturate(acc, tmax);
     }
@@ -324,7 +324,7 @@ uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float 
     c->prev_v = out[RLARM_F_V];
     c->have_prev = 1;
     for (int j = 0; j < RLARM_JOINTS; j++) {
-        bad |= (uint32_t)!(t[j] == t[j]);
+        bad |= (uint32_t)!finite_f(t[j]);
         t[j] = saturate(t[j], c->lim.torque_max);
     }
     if (bad) {

@@ -38,13 +38,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 
     scenario_t s, before;
     scn_default(&s);
-    before = s;
+    memcpy(&before, &s, sizeof before); /* padding included */
     char err[512] = "";
     const int rc = scn_load(&s, path, err, sizeof err);
     unlink(path);
     if (rc != 0) {
         check(rc == -1, "return code");
-        check(memcmp(&s, &before, sizeof s) == 0, "scenario untouched on error");
+        /* bytewise: before is a memcpy, padding included */
+        check(memcmp(&s, &before, sizeof s) == 0, /* NOLINT(bugprone-suspicious-memory-comparison) */
+              "scenario untouched on error");
         check(strncmp(err, path, strlen(path)) == 0, "message names the file");
         check(strchr(err, '\n') == NULL, "one-line message");
     } else {

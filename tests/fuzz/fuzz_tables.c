@@ -67,14 +67,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     tbl_meta_t m, before;
     memset(&m, 0x5a, sizeof m);
-    before = m;
+    memcpy(&before, &m, sizeof before); /* padding included */
     w[0] = 12345.0f;
     char err[512] = "";
     const int rc = (mode & 6u) == 6u ? load_via_file(p, n, &m, err, sizeof err)
                                      : tbl_parse(p, n, "fuzz", &m, w, CAP, err, sizeof err);
     if (rc != 0) {
         check(rc == -1, "return code");
-        check(memcmp(&m, &before, sizeof m) == 0, "meta untouched on error");
+        /* bytewise: before is a memcpy, padding included */
+        check(memcmp(&m, &before, sizeof m) == 0, /* NOLINT(bugprone-suspicious-memory-comparison) */
+              "meta untouched on error");
         check(w[0] == 12345.0f, "weights untouched on error");
         check(err[0] != '\0' && strchr(err, '\n') == NULL, "one-line message");
     } else {
