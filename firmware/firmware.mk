@@ -145,7 +145,7 @@ bench-fw: $(FW_ELFS) | deps-pil
 # evaluation of float and int16 tables (host, the controller's code) and the flash
 # bytes of the mu tables of each. TS_CYCLES=200 is the paper's length.
 TS_CYCLES ?= 200
-TS_SIZES  ?= direct 16384 8192 4096
+TS_SIZES  ?= direct 16384 8192 4096 2048 1024 512
 TS_DIR    := runs/tablesize
 tablesize: $(BUILD)/rlarm
 	@mkdir -p $(TS_DIR)
