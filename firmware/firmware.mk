@@ -48,7 +48,7 @@ FW_EXPORT_i16   := --format i16 --functions $(EXPORT_FUNCS)
 FW_EXPORT_learn := --format f32 --functions all
 FW_DEFS_learn   := -DRLARM_CTRL_LEARN=1
 
-.PHONY: export firmware firmware-learn firmware-riscv pil bench-fw check-fw tablesize \
+.PHONY: export firmware firmware-learn firmware-riscv pil bench-fw check-fw check-xtarget tablesize \
         deps-firmware deps-pil
 deps-firmware:
 	@$(DEPS) firmware
@@ -178,3 +178,33 @@ CHECK_EXTRA += check-fw
 check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin | deps-firmware
 	$(PYTHON) tools/fw_check.py --build $(FW) --rlarm ./$(BUILD)/rlarm --qemu $(QEMU_ARM) \
 	    --make "$(MAKE)" $(CK)/direct/tables.bin $(CK)/hashed/tables.bin
+
+# ---- cross-target determinism ------------------------------------------------------
+# The same probe of the core's arithmetic (PCG32, Gaussian, logarithm, CMAC tiles,
+# learner updates; firmware/test/xtarget.c) built for the host and for the Cortex-M4F
+# and run under qemu: the two outputs must be equal byte for byte. (qemu writes the
+# semihosting console to its standard error when that is not a terminal.)
+XT       := $(FW)/xtarget
+XT_CORE  := firmware/test/xtarget.c firmware/core/cmac.c firmware/core/learner.c \
+            firmware/core/prng.c
+XT_PORT  := $(FW_PORT)/startup.c $(FW_PORT)/semihost.c $(FW_PORT)/xtarget_main.c
+$(XT)/xtarget_host: $(XT_CORE) firmware/test/xtarget_host.c firmware/test/xtarget.h firmware/firmware.mk
+	@mkdir -p $(dir $@)
+	$(CC) $(CORE_WARN) $(FPFLAGS) $(OPT) -Iinclude -Ifirmware/test $(filter %.c,$^) -o $@ -lm
+$(XT)/obj/%.o: %.c firmware/test/xtarget.h firmware/firmware.mk | deps-firmware
+	@mkdir -p $(dir $@)
+	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) -Ifirmware/test -I$(FW_PORT) -c $< -o $@
+$(XT)/xtarget.elf: $(call obj,$(XT)/obj,$(XT_CORE) $(XT_PORT)) $(FW_PORT)/link.ld
+	$(ARM_CC) $(ARM_ARCH) -nostartfiles -T $(FW_PORT)/link.ld -Wl,--gc-sections \
+	    $(filter %.o,$^) -lm -lc -lgcc -o $@
+CHECK_EXTRA += check-xtarget
+check-xtarget: $(XT)/xtarget_host $(XT)/xtarget.elf | deps-pil
+	@if ! command -v $(QEMU_ARM) >/dev/null 2>&1; then \
+	    echo "check-xtarget: SKIPPED: $(QEMU_ARM) not found (sh tools/deps.sh pil)"; exit 0; fi; \
+	./$(XT)/xtarget_host > $(XT)/host.txt && \
+	timeout 60 $(QEMU_ARM) -M mps2-an386 -nographic -monitor none \
+	    -semihosting-config enable=on,target=native -kernel $(XT)/xtarget.elf \
+	    < /dev/null > /dev/null 2> $(XT)/mcu.txt && \
+	if cmp -s $(XT)/host.txt $(XT)/mcu.txt; then \
+	    echo "check-xtarget: host and Cortex-M4F agree on all $$(wc -l < $(XT)/host.txt) lines"; \
+	else echo "check-xtarget: host and Cortex-M4F differ:"; diff $(XT)/host.txt $(XT)/mcu.txt; exit 1; fi

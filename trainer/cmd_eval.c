@@ -241,10 +241,8 @@ int cmd_eval(int argc, char **argv)
     tbl_meta_t meta;
     if (eval_open(CMD, tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0]))
         return EXIT_BADARG;
-    if (!out && !trace)
-        trace = NULL;
-    else if (out && !trace)
-        trace = "motion1,motion2";
+    if (out && !trace)
+        trace = "motion1,motion2"; /* Section 8.4's two motions, for the figures */
     cspace_build(&map, &scn);
     const int n = eval_starts(&scn, &map, (int)n_random, (unsigned long)seed, starts,
                               EVAL_MAX_STARTS);
