@@ -14,7 +14,9 @@ CASE     ?= case2
 SEED     ?= 1
 OUT      ?= runs/$(CASE)-s$(SEED)
 BUILD    := build
-PYTHON   := $(shell for p in /usr/bin/python3 python3; do $$p -c 'import numpy' >/dev/null 2>&1 && { echo $$p; break; }; done)
+# The first python3 that imports numpy; else Debian's, which tools/deps.sh gives numpy
+# before any target runs Python (the python3 first on PATH may be another one).
+PYTHON   := $(or $(shell for p in /usr/bin/python3 python3; do $$p -c 'import numpy' >/dev/null 2>&1 && { echo $$p; break; }; done),/usr/bin/python3)
 DEPS     := sh tools/deps.sh
 
 # Bit-identical float arithmetic on every target: no fused multiply-add, no

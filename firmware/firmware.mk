@@ -175,7 +175,7 @@ $(CK)/hashed/tables.bin: $(BUILD)/rlarm
 	./$(BUILD)/rlarm train --preset case2 --cycles $(CK_CYCLES) --size 4096 --out $(dir $@) --force >/dev/null
 
 CHECK_EXTRA += check-fw
-check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin | deps-firmware
+check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin | deps-firmware deps-pil
 	$(PYTHON) tools/fw_check.py --build $(FW) --rlarm ./$(BUILD)/rlarm --qemu $(QEMU_ARM) \
 	    --make "$(MAKE)" $(CK)/direct/tables.bin $(CK)/hashed/tables.bin
 

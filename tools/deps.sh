@@ -3,7 +3,7 @@
 # The one list of rlarm's packages. Groups:
 #   build    gcc and make (present on this machine kind; checked, not installed)
 #   check    the unit tests and their tools
-#   firmware the Cortex-M and RISC-V cross compilers
+#   firmware the Cortex-M and RISC-V cross compilers (and numpy, for the exporter)
 #   pil      qemu for the processor-in-the-loop test
 #   figures  numpy and gnuplot
 #   fuzz     clang with libFuzzer
@@ -11,7 +11,7 @@ set -eu
 
 pkgs_build="gcc make"
 pkgs_check="check pkg-config python3-numpy python3-pytest gnuplot-nox valgrind cppcheck clang-tidy"
-pkgs_firmware="gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf"
+pkgs_firmware="gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf python3-numpy"
 pkgs_pil="qemu-system-arm"
 pkgs_figures="python3-numpy gnuplot-nox"
 pkgs_fuzz="clang"
