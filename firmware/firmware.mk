@@ -181,19 +181,19 @@ check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin | deps-
 
 # ---- cross-target determinism ------------------------------------------------------
 # The same probe of the core's arithmetic (PCG32, Gaussian, logarithm, CMAC tiles,
-# learner updates; firmware/test/xtarget.c) built for the host and for the Cortex-M4F
+# learner updates; tests/fw/xtarget.c) built for the host and for the Cortex-M4F
 # and run under qemu: the two outputs must be equal byte for byte. (qemu writes the
 # semihosting console to its standard error when that is not a terminal.)
 XT       := $(FW)/xtarget
-XT_CORE  := firmware/test/xtarget.c firmware/core/cmac.c firmware/core/learner.c \
+XT_CORE  := tests/fw/xtarget.c firmware/core/cmac.c firmware/core/learner.c \
             firmware/core/prng.c
-XT_PORT  := $(FW_PORT)/startup.c $(FW_PORT)/semihost.c $(FW_PORT)/xtarget_main.c
-$(XT)/xtarget_host: $(XT_CORE) firmware/test/xtarget_host.c firmware/test/xtarget.h firmware/firmware.mk
+XT_PORT  := $(FW_PORT)/startup.c $(FW_PORT)/semihost.c tests/fw/xtarget_main.c
+$(XT)/xtarget_host: $(XT_CORE) tests/fw/xtarget_host.c tests/fw/xtarget.h firmware/firmware.mk
 	@mkdir -p $(dir $@)
-	$(CC) $(CORE_WARN) $(FPFLAGS) $(OPT) -Iinclude -Ifirmware/test $(filter %.c,$^) -o $@ -lm
-$(XT)/obj/%.o: %.c firmware/test/xtarget.h firmware/firmware.mk | deps-firmware
+	$(CC) $(CORE_WARN) $(FPFLAGS) $(OPT) -Iinclude -Itests/fw $(filter %.c,$^) -o $@ -lm
+$(XT)/obj/%.o: %.c tests/fw/xtarget.h firmware/firmware.mk | deps-firmware
 	@mkdir -p $(dir $@)
-	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) -Ifirmware/test -I$(FW_PORT) -c $< -o $@
+	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) -Itests/fw -I$(FW_PORT) -c $< -o $@
 $(XT)/xtarget.elf: $(call obj,$(XT)/obj,$(XT_CORE) $(XT_PORT)) $(FW_PORT)/link.ld
 	$(ARM_CC) $(ARM_ARCH) -nostartfiles -T $(FW_PORT)/link.ld -Wl,--gc-sections \
 	    $(filter %.o,$^) -lm -lc -lgcc -o $@

@@ -4,13 +4,13 @@
     fw_check.py --build DIR --rlarm RLARM --qemu QEMU --make MAKE DIRECT.bin HASHED.bin
 
  1. export round trip: for both tables files and both formats, the generated
-    header compiled into a host probe (firmware/test/export_probe.c) gives back
+    header compiled into a host probe (tests/fw/export_probe.c) gives back
     every table value: float32 bit for bit, int16 equal to this tool's
     quantization and within half a step of the float; and the probe's
     controller gives numpy's CMAC read of mu (float: equal; int16: within K half
     steps) at random states.
  2. layout mismatch: headers made for another layout must NOT compile
-    (firmware/test/layout_probe.c with arm-none-eabi-gcc): K = 8 tables against
+    (tests/fw/layout_probe.c with arm-none-eabi-gcc): K = 8 tables against
     the K = 4 firmware, a size edited in the header, a pinned
     RLARM_EXPECT_LAYOUT_ID of another layout; the right pin compiles.
  3. the Cortex-M4F images and the RISC-V link of the same sources build.
@@ -67,7 +67,7 @@ def round_trip(tables_path, fmt, tmp):
              os.path.join(d, "rlarm_tables_gen.h"), "--format", fmt, "--functions", "mu,v"])
     check(r.returncode == 0, "export %s %s" % (tables_path, fmt))
     exe = os.path.join(d, "probe")
-    r = run(["gcc"] + STRICT + ["-O2", "-I" + d, "firmware/test/export_probe.c",
+    r = run(["gcc"] + STRICT + ["-O2", "-I" + d, "tests/fw/export_probe.c",
                                 "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o", exe, "-lm"])
     check(r.returncode == 0, "probe compiles with the %s header%s" % (
         fmt, "" if r.returncode == 0 else "\n" + r.stderr[-2000:]))
@@ -135,7 +135,7 @@ def round_trip(tables_path, fmt, tmp):
 
 def compile_fails(header_dir, defs, tmp):
     r = run(ARM_CC + STRICT + ["-I" + header_dir] + defs +
-            ["-c", "firmware/test/layout_probe.c", "-o", os.path.join(tmp, "probe.o")])
+            ["-c", "tests/fw/layout_probe.c", "-o", os.path.join(tmp, "probe.o")])
     return r.returncode != 0, r.stderr
 
 
