@@ -386,30 +386,33 @@ static int exists(const char *path)
     return stat(path, &sb) == 0;
 }
 
-/* Bad values of an integer option in [lo, hi]. */
-static int bad_longs(const char *lo_minus, const char *hi_plus, const char **out)
+/* Bad values of an option in [lo, hi]: just outside each end, then the common ones. */
+static int bad_values(const char *lo_minus, const char *hi_plus, const char *const *common,
+                      size_t n_common, const char **out)
 {
-    static const char *common[] = {"", "abc", "1x", "0x10", "1.5", "nan", "inf", "1e3",
-                                   "99999999999999999999", "-99999999999999999999", " ", "--"};
     int n = 0;
     out[n++] = lo_minus;
     out[n++] = hi_plus;
-    for (size_t k = 0; k < sizeof common / sizeof common[0]; k++)
+    for (size_t k = 0; k < n_common; k++)
         out[n++] = common[k];
     return n;
+}
+
+/* Bad values of an integer option in [lo, hi]. */
+static int bad_longs(const char *lo_minus, const char *hi_plus, const char **out)
+{
+    static const char *const common[] = {"", "abc", "1x", "0x10", "1.5", "nan", "inf", "1e3",
+                                         "99999999999999999999", "-99999999999999999999", " ",
+                                         "--"};
+    return bad_values(lo_minus, hi_plus, common, sizeof common / sizeof common[0], out);
 }
 
 /* Bad values of a real option. */
 static int bad_doubles(const char *lo_minus, const char *hi_plus, const char **out)
 {
-    static const char *common[] = {"", "abc", "1x", "nan", "-nan", "inf", "-inf", "1e999",
-                                   "-1e999", "1,2", " ", "0x1p-1074"};
-    int n = 0;
-    out[n++] = lo_minus;
-    out[n++] = hi_plus;
-    for (size_t k = 0; k < sizeof common / sizeof common[0]; k++)
-        out[n++] = common[k];
-    return n;
+    static const char *const common[] = {"", "abc", "1x", "nan", "-nan", "inf", "-inf",
+                                         "1e999", "-1e999", "1,2", " ", "0x1p-1074"};
+    return bad_values(lo_minus, hi_plus, common, sizeof common / sizeof common[0], out);
 }
 
 START_TEST(train_bad_options)

@@ -41,15 +41,35 @@ strip_wall() {
     sed 's/,[^,]*$//' "$1"
 }
 
-same_as_ref() { # DIR WHAT
-    cmp -s "$WORK/ref/tables.bin" "$1/tables.bin" || fail "$2: tables.bin differs from the uninterrupted run"
-    strip_wall "$WORK/ref/log.csv" >"$WORK/ref.log"
-    strip_wall "$1/log.csv" >"$WORK/got.log"
-    cmp -s "$WORK/ref.log" "$WORK/got.log" || fail "$2: log.csv (but wall_s) differs from the uninterrupted run"
+same_as() { # REF DIR WHAT: DIR's tables and log (but wall_s) equal REF's
+    cmp -s "$1/tables.bin" "$2/tables.bin" || fail "$3: tables.bin differs from the uninterrupted run"
+    strip_wall "$1/log.csv" >"$WORK/ref.log"
+    strip_wall "$2/log.csv" >"$WORK/got.log"
+    cmp -s "$WORK/ref.log" "$WORK/got.log" || fail "$3: log.csv (but wall_s) differs from the uninterrupted run"
 }
 
 wait_for_file() { # FILE PID: until FILE exists or PID is gone
     while [ ! -e "$1" ] && kill -0 "$2" 2>/dev/null; do sleep 0.005; done
+}
+
+# kill_after ARGS DIR DELAY FIRST: start training DIR with ARGS (FIRST=1: a fresh run,
+# waited for until its first checkpoint; else --resume), SIGKILL it DELAY seconds
+# later; rc is its exit status (137 when the kill landed, 0 when it had finished).
+kill_after() {
+    if [ "$4" = 1 ]; then
+        # shellcheck disable=SC2086
+        "$RLARM" train $1 --out "$2" 2>/dev/null &
+        pid=$!
+        wait_for_file "$2/checkpoint.bin" $pid
+    else
+        # shellcheck disable=SC2086
+        "$RLARM" train $1 --resume --out "$2" 2>/dev/null &
+        pid=$!
+    fi
+    sleep "$3"
+    kill -KILL $pid 2>/dev/null
+    { wait $pid; } 2>/dev/null
+    rc=$?
 }
 
 rm -rf "$WORK" && mkdir -p "$WORK" || fail "cannot create $WORK"
@@ -66,21 +86,8 @@ finished=0
 at=""
 first=1
 for d in $DELAYS; do
-    if [ $first = 1 ]; then
-        # shellcheck disable=SC2086
-        "$RLARM" train $ARGS --out "$K" 2>/dev/null &
-        pid=$!
-        wait_for_file "$K/checkpoint.bin" $pid
-        first=0
-    else
-        # shellcheck disable=SC2086
-        "$RLARM" train $ARGS --resume --out "$K" 2>/dev/null &
-        pid=$!
-    fi
-    sleep "$d"
-    kill -KILL $pid 2>/dev/null
-    { wait $pid; } 2>/dev/null
-    rc=$?
+    kill_after "$ARGS" "$K" "$d" $first
+    first=0
     if [ $rc -eq 0 ]; then
         finished=1 # the run ended before this kill: the chain is over
         break
@@ -99,7 +106,7 @@ if [ $finished = 0 ]; then
     "$RLARM" train $ARGS --resume --out "$K" 2>/dev/null || fail "the last resume failed"
 fi
 [ $kills -ge 5 ] || fail "only $kills kills landed before the run ended (want 5 or more)"
-same_as_ref "$K" "SIGKILL x $kills"
+same_as "$WORK/ref" "$K" "SIGKILL x $kills"
 
 # ---- 1b. SIGKILL while checkpoints are being written ---------------------------------
 # Short cycles and a checkpoint after every one: about half the time goes to
@@ -118,21 +125,8 @@ wstale=0
 first=1
 for f in 0.1 0.15 0.05 0.2 0.12 0.08; do
     d=$(awk -v ms="$wms" -v f="$f" 'BEGIN { printf "%.3f", f * ms / 1000 }')
-    if [ $first = 1 ]; then
-        # shellcheck disable=SC2086
-        "$RLARM" train $WARGS --out "$W" 2>/dev/null &
-        pid=$!
-        wait_for_file "$W/checkpoint.bin" $pid
-        first=0
-    else
-        # shellcheck disable=SC2086
-        "$RLARM" train $WARGS --resume --out "$W" 2>/dev/null &
-        pid=$!
-    fi
-    sleep "$d"
-    kill -KILL $pid 2>/dev/null
-    { wait $pid; } 2>/dev/null
-    rc=$?
+    kill_after "$WARGS" "$W" "$d" $first
+    first=0
     [ $rc -eq 0 ] && break
     [ $rc -eq 137 ] || fail "a killed short-cycle run exited $rc"
     wkills=$((wkills + 1))
@@ -141,10 +135,7 @@ done
 # shellcheck disable=SC2086
 "$RLARM" train $WARGS --resume --out "$W" 2>/dev/null || [ -e "$W/tables.bin" ] || fail "the short-cycle resume failed"
 [ "$(find "$W" -name '*.tmp*' | wc -l)" -eq 0 ] || fail "temporary files left after the resume"
-cmp -s "$WORK/wref/tables.bin" "$W/tables.bin" || fail "short cycles: tables.bin differs after $wkills kills"
-strip_wall "$WORK/wref/log.csv" >"$WORK/ref.log"
-strip_wall "$W/log.csv" >"$WORK/got.log"
-cmp -s "$WORK/ref.log" "$WORK/got.log" || fail "short cycles: log.csv differs after $wkills kills"
+same_as "$WORK/wref" "$W" "short cycles, $wkills kills"
 
 # ---- 2. SIGINT: checkpoint and clean exit, then resume --------------------------------
 I="$WORK/int"
@@ -164,6 +155,6 @@ rows=$(log_rows "$I/log.csv")
 [ ! -e "$I/tables.bin" ] || fail "SIGINT: tables.bin written by an interrupted run"
 # shellcheck disable=SC2086
 "$RLARM" train $ARGS --resume --out "$I" 2>/dev/null || fail "SIGINT: the resume failed"
-same_as_ref "$I" "SIGINT at cycle $c"
+same_as "$WORK/ref" "$I" "SIGINT at cycle $c"
 
 echo "kill_resume: OK: $kills SIGKILLs at fractions of ${ms} ms (checkpoints at cycles$at) and 1 SIGINT (cycle $c) of a $CYCLES-cycle run, $wkills SIGKILLs of a run writing a checkpoint every cycle ($wstale of them mid-write: a temporary file left, the old checkpoint intact, the file removed by the resume); each resumed: tables.bin bit-identical, log.csv identical but wall_s"

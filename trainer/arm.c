@@ -272,6 +272,19 @@ int arm_at_dest(const scenario_t *s, const double th[2])
     return at_dest_trig(s, &t);
 }
 
+int arm_start_ok(const scenario_t *s, const double th[2])
+{
+    rl_event_t ev;
+    return !arm_collides(s, th, &ev) && !arm_at_dest(s, th);
+}
+
+void arm_saturate(const scenario_t *s, const double tau[2], double out[2])
+{
+    const double m = s->torque_max;
+    for (int j = 0; j < 2; j++)
+        out[j] = tau[j] != tau[j] ? 0.0 : tau[j] > m ? m : (tau[j] < -m ? -m : tau[j]);
+}
+
 /* The event at one checked configuration: a collision beats success there. Success
  * also needs the joints slow enough (arrive_speed; Section 9.3's weakness): a faster
  * pass through D is no event and the trial goes on. */
@@ -397,10 +410,7 @@ void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int fre
               rl_event_t *ev)
 {
     double ts[2];
-    for (int j = 0; j < 2; j++) /* PAPER-NOTES: the arm gets the saturated torque; NaN: none */
-        ts[j] = tau[j] != tau[j] ? 0.0
-                : tau[j] > s->torque_max ? s->torque_max
-                : (tau[j] < -s->torque_max ? -s->torque_max : tau[j]);
+    arm_saturate(s, tau, ts);
     int n_sub = (int)(s->dt / s->substep + 0.5); /* a whole number (scn_validate) */
     arm_trig_t t0, t1;
     arm_state_t cur = *st;

@@ -69,4 +69,12 @@ void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int fre
 /* 1 when the tip of configuration th is within s->tol of s->dest. */
 int arm_at_dest(const scenario_t *s, const double th[2]);
 
+/* 1 when th may start a trial: collision-free and not already at the destination. */
+int arm_start_ok(const scenario_t *s, const double th[2]);
+
+/* The torques the arm gets for the asked-for tau: saturated to +/- torque_max, and
+ * a NaN torque is none (PAPER-NOTES: the eligibility uses the asked-for torque, the
+ * arm the saturated one). arm_step applies it; eval shows it in the trace. */
+void arm_saturate(const scenario_t *s, const double tau[2], double out[2]);
+
 #endif /* RLARM_ARM_H */

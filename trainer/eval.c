@@ -31,8 +31,7 @@ int eval_greedy(void *ctx, const arm_state_t *s, double tau[2], double *v)
 static int add_start(const scenario_t *s, const cspace_t *map, const char *name,
                      const double th[2], eval_start_t *out, int n, int max)
 {
-    rl_event_t ev;
-    if (n >= max || arm_collides(s, th, &ev) || arm_at_dest(s, th))
+    if (n >= max || !arm_start_ok(s, th))
         return n;
     eval_start_t *e = &out[n];
     memset(e->name, 0, sizeof e->name);
@@ -127,9 +126,9 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
         const int rc = policy(ctx, &st, tau, &v);
         if (rc != 0)
             return rc;
-        /* The arm saturates; the trace shows what it applied. */
+        /* The trace and the chattering measure show what the arm applies. */
+        arm_saturate(s, tau, tau);
         for (int j = 0; j < 2; j++) {
-            tau[j] = fmax(-s->torque_max, fmin(s->torque_max, tau[j]));
             if (step > 0)
                 change += fabs(tau[j] - prev[j]);
             prev[j] = tau[j];

@@ -231,8 +231,7 @@ static int check_room(const scenario_t *s, scn_fail_t *e)
             const double th[2] = {
                 s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (i + 0.5) / ROOM_GRID,
                 s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (j + 0.5) / ROOM_GRID};
-            rl_event_t ev;
-            free_n += !arm_collides(s, th, &ev) && !arm_at_dest(s, th);
+            free_n += arm_start_ok(s, th);
         }
     if (free_n >= ROOM_MIN)
         return 0;

@@ -64,11 +64,10 @@ static double uniform_in(prng_t *g, double lo, double hi)
 
 void trainer_random_start(const scenario_t *s, prng_t *g, arm_state_t *st)
 {
-    rl_event_t ev;
     do {
         st->th[0] = uniform_in(g, s->th_min[0], s->th_max[0]);
         st->th[1] = uniform_in(g, s->th_min[1], s->th_max[1]);
-    } while (arm_collides(s, st->th, &ev) || arm_at_dest(s, st->th));
+    } while (!arm_start_ok(s, st->th));
     st->thd[0] = st->thd[1] = 0.0;
 }
 
