@@ -31,7 +31,9 @@ TEST_WARN := -Wno-double-promotion -Wno-missing-prototypes
 OPT      ?= -O2
 CFLAGS   ?= $(OPT) -g
 INC      := -Iinclude -Itrainer
-HOST_CFLAGS = $(CFLAGS) $(FPFLAGS) $(INC) -D_POSIX_C_SOURCE=200809L -MMD -MP
+# The host builds the controller with on-line learning (one struct layout for every
+# host object); the MCU images choose per image (firmware/firmware.mk).
+HOST_CFLAGS = $(CFLAGS) $(FPFLAGS) $(INC) -DRLARM_CTRL_LEARN=1 -D_POSIX_C_SOURCE=200809L -MMD -MP
 
 CORE_SRC    := $(wildcard firmware/core/*.c)
 CTRL_SRC    := $(wildcard firmware/ctrl/*.c)
@@ -46,7 +48,7 @@ TRAINER_O := $(call obj,$(BUILD)/host,$(TRAINER_SRC))
 MAIN_O    := $(call obj,$(BUILD)/host,trainer/main.c)
 TEST_O    := $(call obj,$(BUILD)/host,$(TEST_SRC) tests/run_tests.c)
 
-.PHONY: all train check check-unit check-3link bench bench-host clean deps-build deps-check
+.PHONY: all train check check-unit check-3link check-pin bench bench-host clean deps-build deps-check
 all: $(BUILD)/rlarm
 
 deps-build:
@@ -108,6 +110,12 @@ $(BUILD)/three_link: tests/three_link/check_three_link.c $(CORE_SRC) Makefile | 
 check-3link: $(BUILD)/three_link
 	CK_FORK=no ./$(BUILD)/three_link
 CHECK_EXTRA += check-3link
+
+# The numbers of training, pinned: tables and log CRCs of three short runs
+# (tests/pinned.txt). A change that moves them must update the pins and say why.
+check-pin: $(BUILD)/rlarm
+	$(PYTHON) tests/pin_check.py --rlarm ./$(BUILD)/rlarm
+CHECK_EXTRA += check-pin
 
 # Parts with their own make fragments (firmware, tools, robustness).
 -include $(wildcard firmware/*.mk tools/*.mk tests/*.mk)

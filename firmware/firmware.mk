@@ -30,7 +30,7 @@ FW_OPT      ?= -O2
 FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
                -ffunction-sections -fdata-sections -Iinclude
 FW_PORT      := firmware/port/mps2-an386
-FW_CORE_SRC  := firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
+FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
                 firmware/core/reward.c firmware/ctrl/ctrl.c
 FW_PORT_SRC  := $(FW_PORT)/startup.c $(FW_PORT)/semihost.c $(FW_PORT)/uart.c $(FW_PORT)/pil_main.c
 RV_PORT      := firmware/port/riscv-virt

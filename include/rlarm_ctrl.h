@@ -37,8 +37,9 @@
  *
  * On-line learning (compile with -DRLARM_CTRL_LEARN=1): ctrl_learn_init copies the
  * tables into a caller-owned RAM table of float weights, cell-major as the core
- * expects, and ctrl_learn_step runs the core learner on it (sampled torques, the
- * TD(lambda) critic and the REINFORCE actor of rlarm_learner.h), one visit per call.
+ * expects, and ctrl_learn_step runs the core agent on it (rlarm_agent.h: the same
+ * agent_step as the trainer's, so the same states, rewards and seed give the same
+ * weights), one control step per call.
  */
 #ifndef RLARM_CTRL_H
 #define RLARM_CTRL_H
@@ -51,8 +52,7 @@
 #define RLARM_CTRL_LEARN 0
 #endif
 #if RLARM_CTRL_LEARN
-#include "rlarm_learner.h"
-#include "rlarm_prng.h"
+#include "rlarm_agent.h"
 #endif
 
 /* Version of the descriptor the generated headers fill; a header of another
@@ -137,13 +137,8 @@ typedef struct {
     uint32_t faults;          /* faulted steps since reset */
     uint32_t last_fault;      /* CTRL_FAULT_* flags of the latest step */
 #if RLARM_CTRL_LEARN
-    learner_t learner;            /* the core learner on the RAM table */
-    prng_t prng;                  /* exploration noise */
-    float *w;                     /* RAM table: size * RLARM_FUNCS floats, cell-major */
-    uint32_t prev_tiles[RLARM_CMAC_K]; /* the previous visit's tiles */
-    float prev_e[2 * RLARM_JOINTS];    /* its eligibilities */
-    float prev_v;                 /* its V */
-    uint32_t have_prev;           /* 1 when a visit awaits its TD update */
+    agent_t agent;            /* the core agent; agent.learner.w is the RAM table */
+    uint32_t learning;        /* 1 once ctrl_learn_init has attached the agent */
 #endif
 } ctrl_instance_t;
 
@@ -175,16 +170,17 @@ float ctrl_quantize_i16(const float *w, uint32_t stride, uint32_t n, int16_t *q)
 #if RLARM_CTRL_LEARN
 /* Start on-line learning: copy every function of the tables (all RLARM_FUNCS must
  * be present; int16 ones are dequantized) into w (tab->size * RLARM_FUNCS floats,
- * caller-owned RAM), attach the core learner with params p and seed the noise.
- * CTRL_OK or CTRL_E_LEARN. */
+ * caller-owned RAM) and attach the core agent with params p and the noise seeded
+ * (seed, AGENT_PRNG_STREAM). CTRL_OK or CTRL_E_LEARN. */
 int ctrl_learn_init(ctrl_instance_t *c, const learner_params_t *p, float *w, uint64_t seed);
 
 /* One on-line learning step at state x, r being the reward of the transition that
- * led to x and terminal != 0 when that transition ended the trial. Updates the
- * previous visit with its TD error (eq. 5, 6, 10), then, unless terminal, samples
- * tau ~ N(mu(x), sigma(x)) from the updated weights (saturated for the output).
- * A fault, or terminal, gives tau = 0 and ends the trial. Returns the fault flags. */
-uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float r, int terminal,
+ * led to x and `end` how it ended (AGENT_GO, AGENT_TERMINAL or AGENT_TIMEOUT, as
+ * agent_step): agent_step(x, r, end), the sampled torques saturated for the output.
+ * A fault, a terminal or a timeout step gives tau = 0 and ends the trial; a faulted
+ * reading is not learnt from (the pending visit is dropped). Any other `end` is
+ * taken as AGENT_TERMINAL. Returns the fault flags. */
+uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float r, int end,
                          float tau[RLARM_JOINTS]);
 #endif
 

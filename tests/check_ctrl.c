@@ -8,41 +8,23 @@
 #include "rlarm_cmac.h"
 #include "rlarm_ctrl.h"
 #include "rlarm_prng.h"
+#include "ctab.h"
 #include "train.h"
 
 static scenario_t scn;
 static preset_t direct, hashed;
 static float w[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
-static float mu_f32[2][RLARM_CMAC_CAPACITY];
-static int16_t mu_i16[2][RLARM_CMAC_CAPACITY];
-static ctrl_tables_t tf, ti;
+static ctab_t tab_f, tab_i;
 static ctrl_limits_t lim;
 static prng_t g;
 
-/* Weights in [-a, a], mu tables copied function-major (f32) and quantized (i16). */
+/* Weights in [-a, a]; their mu columns as float32 and int16 descriptors. */
 static void fill(const cmac_layout_t *L, float a)
 {
     for (uint32_t i = 0; i < L->size * RLARM_FUNCS; i++)
         w[i] = a * (2.0f * prng_uniform(&g) - 1.0f);
-    for (int j = 0; j < 2; j++)
-        for (uint32_t c = 0; c < L->size; c++)
-            mu_f32[j][c] = w[c * RLARM_FUNCS + (uint32_t)RLARM_F_MU(j)];
-    memset(&tf, 0, sizeof tf);
-    tf.version = CTRL_TABLES_VERSION;
-    memcpy(tf.lo, L->lo, sizeof tf.lo);
-    memcpy(tf.width, L->width, sizeof tf.width);
-    memcpy(tf.q, L->q, sizeof tf.q);
-    tf.size = L->size;
-    tf.hashed = L->hashed;
-    ti = tf;
-    tf.format = CTRL_FMT_F32;
-    ti.format = CTRL_FMT_I16;
-    for (int j = 0; j < 2; j++) {
-        tf.f32[RLARM_F_MU(j)] = mu_f32[j];
-        ti.i16[RLARM_F_MU(j)] = mu_i16[j];
-        ti.scale[RLARM_F_MU(j)] =
-            ctrl_quantize_i16(w + RLARM_F_MU(j), RLARM_FUNCS, L->size, mu_i16[j]);
-    }
+    ctab_build(&tab_f, L, w, CTRL_FMT_F32, CTAB_MU);
+    ctab_build(&tab_i, L, w, CTRL_FMT_I16, CTAB_MU);
 }
 
 static void setup(void)
@@ -72,7 +54,7 @@ START_TEST(float_equals_cmac_read)
     const cmac_layout_t *L = _i ? &hashed.layout : &direct.layout;
     ctrl_instance_t c;
     fill(L, 5.0f);
-    ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
     for (int n = 0; n < 20000; n++) {
         float x[RLARM_INPUTS], tau[2], out[RLARM_FUNCS];
         uint32_t t1[RLARM_CMAC_K], t2[RLARM_CMAC_K];
@@ -102,13 +84,13 @@ START_TEST(int16_within_half_step)
     const cmac_layout_t *L = _i ? &hashed.layout : &direct.layout;
     ctrl_instance_t cf, ci;
     fill(L, 4.0f);
-    ck_assert_int_eq(ctrl_init(&cf, &tf, &lim), CTRL_OK);
-    ck_assert_int_eq(ctrl_init(&ci, &ti, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_init(&cf, &tab_f.tab, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_init(&ci, &tab_i.tab, &lim), CTRL_OK);
     for (int j = 0; j < 2; j++) {
         /* every stored weight within half a step of its float */
-        const float s = ti.scale[RLARM_F_MU(j)];
+        const float s = tab_i.tab.scale[RLARM_F_MU(j)];
         for (uint32_t c = 0; c < L->size; c++)
-            ck_assert_double_le(fabs((double)mu_i16[j][c] * s - (double)mu_f32[j][c]),
+            ck_assert_double_le(fabs((double)tab_i.i16[RLARM_F_MU(j)][c] * s - (double)tab_f.f32[RLARM_F_MU(j)][c]),
                                 0.5 * s * (1.0 + 1e-3));
     }
     for (int n = 0; n < 20000; n++) {
@@ -117,7 +99,7 @@ START_TEST(int16_within_half_step)
         ck_assert_uint_eq(ctrl_step(&cf, x, a), 0u);
         ck_assert_uint_eq(ctrl_step(&ci, x, b), 0u);
         for (int j = 0; j < 2; j++) {
-            const double tol = RLARM_CMAC_K * 0.5 * ti.scale[RLARM_F_MU(j)] * (1.0 + 1e-3) + 1e-5;
+            const double tol = RLARM_CMAC_K * 0.5 * tab_i.tab.scale[RLARM_F_MU(j)] * (1.0 + 1e-3) + 1e-5;
             ck_assert_double_le(fabs((double)a[j] - (double)b[j]), tol);
         }
     }
@@ -169,7 +151,7 @@ START_TEST(safe_output)
 {
     ctrl_instance_t c;
     fill(&direct.layout, 19.0f);
-    const ctrl_tables_t *t = _i % 2 ? &ti : &tf;
+    const ctrl_tables_t *t = _i % 2 ? &tab_i.tab : &tab_f.tab;
     ck_assert_int_eq(ctrl_init(&c, t, &lim), CTRL_OK);
     const int row = _i / 2;
     float x[RLARM_INPUTS] = {2.6f, 1.0f, 1.0f, -1.0f}, tau[2] = {7.0f, 7.0f};
@@ -191,7 +173,7 @@ START_TEST(extremes_and_saturation)
 {
     ctrl_instance_t c;
     fill(&direct.layout, 40.0f); /* sums up to 160 Nm: saturation certain */
-    ck_assert_int_eq(ctrl_init(&c, _i ? &ti : &tf, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_init(&c, _i ? &tab_i.tab : &tab_f.tab, &lim), CTRL_OK);
     int saturated = 0;
     for (int n = 0; n < 4096; n++) {
         float x[RLARM_INPUTS], tau[2];
@@ -221,9 +203,9 @@ START_TEST(nan_table)
     fill(&direct.layout, 1.0f);
     const float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f};
     uint32_t tiles[RLARM_CMAC_K];
-    ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
     ctrl_tiles(&c, x, tiles);
-    mu_f32[1][tiles[2]] = NAN;
+    tab_f.f32[RLARM_F_MU(1)][tiles[2]] = NAN;
     float tau[2];
     ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
     ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
@@ -237,38 +219,38 @@ START_TEST(init_checks)
     ctrl_tables_t t;
     ctrl_limits_t l;
     fill(&direct.layout, 1.0f);
-    t = tf;
+    t = tab_f.tab;
     t.hashed = 1;
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_HASHED);
-    t = tf;
+    t = tab_f.tab;
     t.size = 1000; /* hashed, not a power of two */
     t.hashed = 1;
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_LAYOUT);
-    t = tf;
+    t = tab_f.tab;
     t.f32[RLARM_F_MU(1)] = NULL;
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
-    t = tf;
+    t = tab_f.tab;
     t.format = 7;
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
-    t = ti;
+    t = tab_i.tab;
     t.scale[RLARM_F_MU(0)] = NAN;
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
-    t = tf;
+    t = tab_f.tab;
     t.version = CTRL_TABLES_VERSION + 1;
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
     l = lim;
     l.rate_max = INFINITY;
-    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
     l = lim;
     l.th_min[0] = l.th_max[0] + 1.0f;
-    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
     l = lim;
     l.rate_max = 1e30f; /* fine cells would overflow */
-    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
     l = lim;
     l.torque_max = 0.0f;
-    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
-    ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
 }
 END_TEST
 

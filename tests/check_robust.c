@@ -90,7 +90,7 @@ static size_t make_tables(const char *path, uint32_t size, uint32_t kind, unsign
     m.params = p.params;
     m.seed = 3;
     m.cycles = 1;
-    m.prng = t.prng;
+    m.prng = t.agent.prng;
     m.dt = 0.02f;
     m.torque_max = 20.0f;
     char err[256];

@@ -183,7 +183,7 @@ START_TEST(tables_round_trip)
     m.params = p2.params;
     m.seed = 5;
     m.cycles = 1;
-    m.prng = t.prng;
+    m.prng = t.agent.prng;
     m.dt = 0.02f;
     m.torque_max = 20.0f;
     char path[128], err[256];
@@ -191,7 +191,7 @@ START_TEST(tables_round_trip)
     ck_assert_int_eq(tbl_save(path, &m, wa, err, sizeof err), 0);
     ck_assert_int_eq(tbl_load(path, &back, wb, sizeof wb / sizeof wb[0], err, sizeof err), 0);
     ck_assert_mem_eq(wa, wb, sizeof(float) * p2.layout.size * RLARM_FUNCS);
-    ck_assert_uint_eq(back.prng.state, t.prng.state);
+    ck_assert_uint_eq(back.prng.state, t.agent.prng.state);
     ck_assert_uint_eq(back.layout.size, 20736u);
     ck_assert_str_eq(back.preset, "case2");
     FILE *f = fopen(path, "r+b");

@@ -159,23 +159,23 @@ static void fill_meta(run_t *r, uint32_t kind, uint32_t cycles)
     tbl_meta_t *m = &r->meta;
     memset(m, 0, sizeof *m);
     m->kind = kind;
-    m->layout = r->t.layout;
+    m->layout = r->t.agent.layout;
     memcpy(m->preset, r->preset.name, sizeof m->preset);
     m->scenario_hash = (uint32_t)scn_hash(&r->scn);
     m->model = (uint32_t)r->scn.model;
     m->dt = (float)r->scn.dt;
     m->torque_max = (float)r->scn.torque_max;
-    m->params = r->t.learner.p;
+    m->params = r->t.agent.learner.p;
     m->seed = (uint64_t)r->o.seed;
     m->cycles = cycles;
-    m->prng = r->t.prng;
+    m->prng = r->t.agent.prng;
 }
 
 static int save(run_t *r, const char *path, uint32_t kind, uint32_t cycles)
 {
     char err[512];
     fill_meta(r, kind, cycles);
-    if (tbl_save(path, &r->meta, r->t.w, err, sizeof err) != 0) {
+    if (tbl_save(path, &r->meta, r->t.agent.learner.w, err, sizeof err) != 0) {
         fprintf(stderr, "rlarm train: %s\n", err);
         return -1;
     }
@@ -278,7 +278,7 @@ static int setup_resume(run_t *r, uint32_t *done)
     r->preset.params = m.params;
     r->o.seed = (long)m.seed;
     trainer_init(&r->t, &r->scn, &r->preset, weights, m.seed, 0);
-    r->t.prng = m.prng;
+    r->t.agent.prng = m.prng;
     *done = m.cycles;
     /* == --cycles: the run was killed after its last checkpoint, before tables.bin */
     if (m.cycles > (uint32_t)r->o.cycles)

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "ctab.h"
 #include "eval.h"
 #include "rlarm_ctrl.h"
 #include "tables.h"
@@ -43,8 +44,6 @@ static void usage(void)
 }
 
 static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
-static float f32_tab[2][RLARM_CMAC_CAPACITY];
-static int16_t i16_tab[2][RLARM_CMAC_CAPACITY];
 static eval_start_t starts[EVAL_MAX_STARTS];
 static eval_result_t host_res[EVAL_MAX_STARTS];
 
@@ -332,32 +331,15 @@ int cmd_pil(int argc, char **argv)
         return EXIT_BADARG;
 
     /* The descriptor, as the exporter writes it into the header. */
-    static ctrl_tables_t tab;
-    const int i16 = !strcmp(format, "i16");
+    static ctab_t ct;
     const uint32_t size = meta.layout.size;
-    memset(&tab, 0, sizeof tab);
-    tab.version = CTRL_TABLES_VERSION;
-    memcpy(tab.lo, meta.layout.lo, sizeof tab.lo);
-    memcpy(tab.width, meta.layout.width, sizeof tab.width);
-    memcpy(tab.q, meta.layout.q, sizeof tab.q);
-    tab.size = size;
-    tab.hashed = meta.layout.hashed;
-    tab.format = i16 ? CTRL_FMT_I16 : CTRL_FMT_F32;
-    for (int j = 0; j < 2; j++) {
-        const int f = RLARM_F_MU(j);
-        if (i16) {
-            tab.scale[f] = ctrl_quantize_i16(weights + f, RLARM_FUNCS, size, i16_tab[j]);
-            tab.i16[f] = i16_tab[j];
-        } else {
-            for (uint32_t cell = 0; cell < size; cell++)
-                f32_tab[j][cell] = weights[cell * RLARM_FUNCS + (uint32_t)f];
-            tab.f32[f] = f32_tab[j];
-        }
-    }
+    ctab_build(&ct, &meta.layout, weights, !strcmp(format, "i16") ? CTRL_FMT_I16 : CTRL_FMT_F32,
+               CTAB_MU);
+    const ctrl_tables_t *tab = &ct.tab;
     static pil_ctx_t ctx;
     ctrl_limits_t lim;
     ctrl_limits_default(&lim);
-    const int rc = ctrl_init(&ctx.ctrl, &tab, &lim);
+    const int rc = ctrl_init(&ctx.ctrl, tab, &lim);
     if (rc != CTRL_OK)
         return cli_error(CMD, "%s: ctrl_init refused the tables (%d)", tables, rc);
 
@@ -385,7 +367,7 @@ int cmd_pil(int argc, char **argv)
     counts_t hc;
     count(host_res, n, &hc);
     if (csv) {
-        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * 2u * (i16 ? 2u : 4u)),
+        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * 2u * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
                format, hc.success, hc.collision, hc.timeout, n);
         free(ctx.rec);
         return 0;
@@ -417,11 +399,11 @@ int cmd_pil(int argc, char **argv)
             cli_error(CMD, "%s: unexpected banner '%s'", elf, line);
             bad = 1;
         } else if (file_crc(tables, &crc) != 0 || bn[2] != crc || bn[1] != layout_id(&meta.layout) ||
-                   bn[0] != tab.format || bn[3] != size) {
+                   bn[0] != tab->format || bn[3] != size) {
             cli_error(CMD, "%s was built from other tables or format (banner '%s'; %s: crc %08x "
                       "layout %08x format %u)",
                       elf, line, tables, (unsigned)crc, (unsigned)layout_id(&meta.layout),
-                      (unsigned)tab.format);
+                      (unsigned)tab->format);
             bad = 1;
         }
     }

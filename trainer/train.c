@@ -5,7 +5,6 @@
 #include <string.h>
 #include "rlarm_reward.h"
 
-#define PRNG_STREAM 54u
 #define CYCLE_VEL_LO (-12.0f)  /* rad/s: Q = 6 elements of 4 rad/s cover -12..12 */
 #define VEL_WIDTH 4.0f
 #define VEL_Q 6u
@@ -42,10 +41,7 @@ int trainer_init(trainer_t *t, const scenario_t *s, const preset_t *p, float *w,
 {
     t->scn = s;
     t->step = arm_step;
-    t->layout = p->layout;
-    t->w = w;
-    prng_seed(&t->prng, seed, PRNG_STREAM);
-    return learner_init(&t->learner, &p->params, w, p->layout.size, init);
+    return agent_init(&t->agent, &p->layout, &p->params, w, init, seed);
 }
 
 void trainer_input(const arm_state_t *s, float x[RLARM_INPUTS])
@@ -73,36 +69,34 @@ void trainer_random_start(const scenario_t *s, prng_t *g, arm_state_t *st)
 
 rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st)
 {
-    const scenario_t *s = t->scn;
-    learner_t *l = &t->learner;
     arm_state_t arm;
-    float x[RLARM_INPUTS], out[RLARM_FUNCS], next[RLARM_FUNCS];
-    uint32_t tiles[RLARM_CMAC_K], next_tiles[RLARM_CMAC_K];
+    trainer_random_start(t->scn, &t->agent.prng, &arm);
+    return trainer_trial_from(t, &arm, st);
+}
+
+rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train_stats_t *st)
+{
+    const scenario_t *s = t->scn;
+    agent_t *a = &t->agent;
+    arm_state_t arm = *start;
+    float x[RLARM_INPUTS], tau[RLARM_JOINTS];
     double ret = 0.0;
     rl_event_kind_t end = RL_EV_NONE;
 
-    trainer_random_start(s, &t->prng, &arm);
-    learner_reset(l);
+    agent_reset(a);
     trainer_input(&arm, x);
-    cmac_tiles(&t->layout, x, tiles);
-    cmac_read(t->w, tiles, out);
+    agent_step(a, x, 0.0f, AGENT_GO, tau);
     st->trials++;
     for (int step = 0; step < s->max_steps; step++) {
-        float tau[RLARM_JOINTS], e[2 * RLARM_JOINTS];
-        learner_act(out, &t->prng, tau, e);
         const double torque[2] = {tau[0], tau[1]};
         rl_event_t ev;
         t->step(s, &arm, torque, 0, &ev);
         const float r = reward_schedule(&ev);
         const int terminal = reward_terminal(ev.kind);
-        float v_next = 0.0f;
-        if (!terminal) {
-            trainer_input(&arm, x);
-            cmac_tiles(&t->layout, x, next_tiles);
-            cmac_read(t->w, next_tiles, next);
-            v_next = next[RLARM_F_V];
-        }
-        learner_update(l, tiles, e, learner_td_error(l, r, out[RLARM_F_V], v_next, terminal));
+        trainer_input(&arm, x);
+        agent_step(a, x, r,
+                   terminal ? AGENT_TERMINAL : step + 1 < s->max_steps ? AGENT_GO : AGENT_TIMEOUT,
+                   tau);
         st->steps++;
         ret += (double)r;
         if (ev.kind == RL_EV_NONE && r < 0.0f)
@@ -111,9 +105,6 @@ rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st)
             end = ev.kind;
             break;
         }
-        /* The next action comes from the weights as just updated (on-line learning). */
-        memcpy(tiles, next_tiles, sizeof tiles);
-        cmac_read(t->w, tiles, out);
     }
     switch (end) {
     case RL_EV_SUCCESS:

@@ -7,6 +7,7 @@
 
 #include <stdint.h>
 #include "arm.h"
+#include "rlarm_agent.h"
 #include "rlarm_cmac.h"
 #include "rlarm_learner.h"
 #include "rlarm_prng.h"
@@ -37,28 +38,31 @@ typedef struct {
 typedef void (*trainer_step_fn)(const scenario_t *s, arm_state_t *st, const double tau[2],
                                 int free_arm, rl_event_t *ev);
 
-/* A trainer: scenario, CMAC, learner, generator. The weights are the caller's
- * (cmac_weights(layout) floats). */
+/* A trainer: the task and the agent that learns it. The weights are the caller's
+ * (cmac_weights(layout) floats), attached to agent.learner.w. */
 typedef struct {
     const scenario_t *scn;   /* the task */
     trainer_step_fn step;    /* arm_step unless a benchmark wraps it */
-    cmac_layout_t layout;    /* the CMAC */
-    learner_t learner;       /* critic and actor on w */
-    prng_t prng;             /* every random number of training comes from here */
-    float *w;                /* the table */
+    agent_t agent;           /* CMAC, learner, pending visit; agent.prng gives every
+                                random number of training (starts and noise) */
 } trainer_t;
 
 /* Set up t on preset p and weights w; init != 0 starts from Section 8.1's values.
- * Seeds the generator with (seed, 54). Returns learner_init's code. */
+ * Seeds the generator with (seed, AGENT_PRNG_STREAM). Returns agent_init's code. */
 int trainer_init(trainer_t *t, const scenario_t *s, const preset_t *p, float *w, uint64_t seed,
                  int init);
 
 /* A uniformly random collision-free start at rest, not already at the destination. */
 void trainer_random_start(const scenario_t *s, prng_t *g, arm_state_t *st);
 
-/* One trial from a random start; adds its outcome to st. Returns the final event kind
- * (RL_EV_NONE for a timeout). */
+/* One trial from a random start (trainer_random_start on agent.prng); adds its
+ * outcome to st. Returns the final event kind (RL_EV_NONE for a timeout). */
 rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st);
+
+/* One trial from state `start`: the agent steps at every control step (AGENT_GO),
+ * and once more at the end (AGENT_TERMINAL, or AGENT_TIMEOUT after s->max_steps).
+ * Adds its outcome to st and returns its final event kind, as trainer_trial. */
+rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train_stats_t *st);
 
 /* n trials (one cycle is 5,000). */
 void trainer_cycle(trainer_t *t, uint32_t n, train_stats_t *st);

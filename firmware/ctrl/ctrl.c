@@ -93,7 +93,7 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         c->qm[i] = c->layout.q[i] - 1u;
     }
 #if RLARM_CTRL_LEARN
-    c->w = NULL;
+    c->learning = 0u;
 #endif
     ctrl_reset(c);
     return CTRL_OK;
@@ -105,9 +105,8 @@ void ctrl_reset(ctrl_instance_t *c)
     c->faults = 0;
     c->last_fault = 0;
 #if RLARM_CTRL_LEARN
-    c->have_prev = 0;
-    if (c->w != NULL)
-        learner_reset(&c->learner);
+    if (c->learning)
+        agent_reset(&c->agent);
 #endif
 }
 
@@ -275,61 +274,39 @@ int ctrl_learn_init(ctrl_instance_t *c, const learner_params_t *p, float *w, uin
             w[cell * (uint32_t)RLARM_FUNCS + (uint32_t)f] =
                 tab->format == CTRL_FMT_F32 ? tab->f32[f][cell]
                                             : (float)tab->i16[f][cell] * tab->scale[f];
-    if (learner_init(&c->learner, p, w, tab->size, 0) != LEARNER_OK)
+    if (agent_init(&c->agent, &c->layout, p, w, 0, seed) != AGENT_OK)
         return CTRL_E_LEARN;
-    prng_seed(&c->prng, seed, 54u);
-    c->w = w;
+    c->learning = 1u;
     ctrl_reset(c);
     return CTRL_OK;
 }
 
-uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float r, int terminal,
+uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float r, int end,
                          float tau[RLARM_JOINTS])
 {
-    learner_t *l = &c->learner;
-    uint32_t tiles[RLARM_CMAC_K], bad = 0;
-    float out[RLARM_FUNCS], t[RLARM_JOINTS], e[2 * RLARM_JOINTS];
+    float t[RLARM_JOINTS];
+    uint32_t bad = 0;
     c->steps++;
-    const uint32_t flags = terminal ? 0u : check_input(c, x);
+    if (end != AGENT_GO && end != AGENT_TIMEOUT)
+        end = AGENT_TERMINAL;
+    const uint32_t flags = end == AGENT_TERMINAL ? 0u : check_input(c, x);
     if (flags) {
-        /* A bad sensor ends the trial without learning from it. */
-        c->have_prev = 0;
-        learner_reset(l);
+        agent_reset(&c->agent);
         return fault(c, flags, tau);
     }
-    float v_next = 0.0f;
-    if (!terminal) {
-        cmac_tiles(&c->layout, x, tiles);
-        cmac_read(c->w, tiles, out);
-        v_next = out[RLARM_F_V];
-    }
-    if (c->have_prev)
-        learner_update(l, c->prev_tiles, c->prev_e,
-                       learner_td_error(l, r, c->prev_v, v_next, terminal));
-    if (terminal) {
-        c->have_prev = 0;
-        learner_reset(l);
+    agent_step(&c->agent, x, r, end, t);
+    if (end != AGENT_GO) {
         for (int j = 0; j < RLARM_JOINTS; j++)
             tau[j] = 0.0f;
         c->last_fault = 0;
         return 0;
     }
-    /* The action comes from the weights as just updated (on-line learning). */
-    cmac_read(c->w, tiles, out);
-    learner_act(out, &c->prng, t, e);
-    for (int k = 0; k < RLARM_CMAC_K; k++)
-        c->prev_tiles[k] = tiles[k];
-    for (int i = 0; i < 2 * RLARM_JOINTS; i++)
-        c->prev_e[i] = e[i];
-    c->prev_v = out[RLARM_F_V];
-    c->have_prev = 1;
     for (int j = 0; j < RLARM_JOINTS; j++) {
         bad |= (uint32_t)!finite_f(t[j]);
         t[j] = saturate(t[j], c->lim.torque_max);
     }
     if (bad) {
-        c->have_prev = 0;
-        learner_reset(l);
+        agent_reset(&c->agent);
         return fault(c, CTRL_FAULT_TABLE, tau);
     }
     for (int j = 0; j < RLARM_JOINTS; j++)

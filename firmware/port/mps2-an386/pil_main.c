@@ -7,7 +7,8 @@
  * nothing is lost in printing:
  *   boot           <- "RLARM-PIL 1 fmt=F layout=LLLLLLLL crc=CCCCCCCC size=N learn=0|1"
  *   "S x0 x1 x2 x3" -> ctrl_step(x)           <- "T tau0 tau1 flags"
- *   "L x0 x1 x2 x3 r t" -> ctrl_learn_step (learn builds only; t = 0|1 terminal)
+ *   "L x0 x1 x2 x3 r e" -> ctrl_learn_step (learn builds only; e = AGENT_GO 0,
+ *                      AGENT_TERMINAL 1, AGENT_TIMEOUT 2)        <- "T tau0 tau1 flags"
  *   "R"             -> ctrl_reset             <- "OK"
  *   "B n"           -> n steps over built-in states, for instruction counting
  *                      (bench_begin / bench_end bracket them)   <- "BENCH n faults"
@@ -183,7 +184,7 @@ int main(void)
             for (int i = 0; i < RLARM_INPUTS; i++)
                 x[i] = u2f(v[i]);
             const uint32_t flags =
-                ctrl_learn_step(&ctrl, x, u2f(v[RLARM_INPUTS]), v[RLARM_INPUTS + 1] != 0u, tau);
+                ctrl_learn_step(&ctrl, x, u2f(v[RLARM_INPUTS]), (int)(v[RLARM_INPUTS + 1] & 3u), tau);
             reply_tau(tau, flags);
 #endif
         } else if (line[0] == 'R' && n == 0) {
