@@ -3,7 +3,13 @@
 # Layers, as the tree shows them:
 #   CORE     firmware/core/   freestanding C99: CMAC, learner, reward, PRNG
 #   CTRL     firmware/ctrl/   freestanding control loop for the MCU
-#   TRAINER  trainer/         hosted: arm simulator, scenario, training, files, CLI
+#   TRAINER  trainer/         hosted, in four layers; a file includes its own layer and
+#                             those below it only (tools/check_layers.sh):
+#     SIM    trainer/sim/     arm dynamics, RK4, trig, collisions, scenario model, C-space
+#     LEARN  trainer/learn/   training loop, evaluation (uses sim and the core)
+#     IO     trainer/io/      tables and checkpoint file, scenario file, CSV, CRC-32, PIL link
+#     APP    trainer/app/     main, one file per subcommand, options, progress: the only
+#                             layer that prints to the terminal or exits
 #   TESTS    tests/           Check unit tests of all of the above
 #   TOOLS    tools/           numpy analysis, export, gnuplot figures
 #
@@ -30,23 +36,36 @@ CORE_WARN := $(WARN) -Wconversion -Wfloat-conversion
 TEST_WARN := -Wno-double-promotion -Wno-missing-prototypes
 OPT      ?= -O2
 CFLAGS   ?= $(OPT) -g
+# Firmware objects see the public headers only; the trainer's layers include each
+# other as "sim/arm.h", "io/tables.h", ...
+FW_INC   := -Iinclude
 INC      := -Iinclude -Itrainer
-HOST_CFLAGS = $(CFLAGS) $(FPFLAGS) $(INC) -D_POSIX_C_SOURCE=200809L -MMD -MP
+HOST_CFLAGS = $(CFLAGS) $(FPFLAGS) -D_POSIX_C_SOURCE=200809L -MMD -MP
 
 CORE_SRC    := $(wildcard firmware/core/*.c)
 CTRL_SRC    := $(wildcard firmware/ctrl/*.c)
-TRAINER_SRC := $(filter-out trainer/main.c,$(wildcard trainer/*.c))
+SIM_SRC     := $(wildcard trainer/sim/*.c)
+LEARN_SRC   := $(wildcard trainer/learn/*.c)
+IO_SRC      := $(wildcard trainer/io/*.c)
+APP_SRC     := $(filter-out trainer/app/main.c,$(wildcard trainer/app/*.c))
+TRAINER_SRC := $(SIM_SRC) $(LEARN_SRC) $(IO_SRC) $(APP_SRC)
 TEST_SRC    := $(wildcard tests/check_*.c)
 
 # obj DIR, SOURCES -> object paths under DIR
 obj = $(patsubst %.c,$(1)/%.o,$(2))
 
 CORE_O    := $(call obj,$(BUILD)/host,$(CORE_SRC) $(CTRL_SRC))
-TRAINER_O := $(call obj,$(BUILD)/host,$(TRAINER_SRC))
-MAIN_O    := $(call obj,$(BUILD)/host,trainer/main.c)
+SIM_O     := $(call obj,$(BUILD)/host,$(SIM_SRC))
+LEARN_O   := $(call obj,$(BUILD)/host,$(LEARN_SRC))
+IO_O      := $(call obj,$(BUILD)/host,$(IO_SRC))
+APP_O     := $(call obj,$(BUILD)/host,$(APP_SRC))
+TRAINER_O := $(SIM_O) $(LEARN_O) $(IO_O) $(APP_O)
+MAIN_O    := $(call obj,$(BUILD)/host,trainer/app/main.c)
+# The simulator is numerical code like the core: the core's strict list.
+trainer_warn = $(if $(filter trainer/sim/%,$(1)),$(CORE_WARN),$(WARN))
 TEST_O    := $(call obj,$(BUILD)/host,$(TEST_SRC) tests/run_tests.c)
 
-.PHONY: all train check check-unit check-3link bench bench-host clean deps-build deps-check
+.PHONY: all train check check-unit check-layers check-3link bench bench-host clean deps-build deps-check
 all: $(BUILD)/rlarm
 
 deps-build:
@@ -56,15 +75,15 @@ deps-check:
 
 $(BUILD)/host/firmware/%.o: firmware/%.c Makefile | deps-build
 	@mkdir -p $(dir $@)
-	$(CC) $(CORE_WARN) $(HOST_CFLAGS) -c $< -o $@
+	$(CC) $(CORE_WARN) $(HOST_CFLAGS) $(FW_INC) -c $< -o $@
 
 $(BUILD)/host/trainer/%.o: trainer/%.c Makefile | deps-build
 	@mkdir -p $(dir $@)
-	$(CC) $(WARN) $(HOST_CFLAGS) -c $< -o $@
+	$(CC) $(call trainer_warn,$<) $(HOST_CFLAGS) $(INC) -c $< -o $@
 
 $(BUILD)/host/tests/%.o: tests/%.c Makefile $(BUILD)/suites.inc | deps-check
 	@mkdir -p $(dir $@)
-	$(CC) $(WARN) $(TEST_WARN) $(HOST_CFLAGS) -I$(BUILD) $$(pkg-config --cflags check) -c $< -o $@
+	$(CC) $(WARN) $(TEST_WARN) $(HOST_CFLAGS) $(INC) -I$(BUILD) $$(pkg-config --cflags check) -c $< -o $@
 
 $(BUILD)/rlarm: $(MAIN_O) $(TRAINER_O) $(CORE_O)
 	$(CC) $(CFLAGS) $^ -o $@ -lm
@@ -92,6 +111,11 @@ train: $(BUILD)/rlarm
 CHECK_EXTRA :=
 check-unit: $(BUILD)/run_tests $(BUILD)/rlarm
 	CK_FORK=no ./$(BUILD)/run_tests
+
+# No #include in trainer/ points from a lower layer to a higher one; only app/ prints.
+check-layers:
+	sh tools/check_layers.sh
+CHECK_EXTRA += check-layers
 
 BENCH_EXTRA :=
 bench-host: $(BUILD)/rlarm

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "arm.h"
+#include "sim/arm.h"
 
 /* ---- dynamics ---------------------------------------------------------------- */
 

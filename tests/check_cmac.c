@@ -5,7 +5,7 @@
 #include <string.h>
 
 #include "rlarm_cmac.h"
-#include "train.h"
+#include "learn/train.h"
 
 static scenario_t scn;
 static preset_t case1, case2;

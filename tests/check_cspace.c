@@ -1,8 +1,8 @@
 /* check_cspace.c - the configuration-space map of the default scenario. */
 #include <check.h>
 
-#include "arm.h"
-#include "cspace.h"
+#include "sim/arm.h"
+#include "sim/cspace.h"
 
 static cspace_t map; /* 58 KB: not on the stack */
 static scenario_t scn;

@@ -8,7 +8,7 @@
 #include "rlarm_cmac.h"
 #include "rlarm_ctrl.h"
 #include "rlarm_prng.h"
-#include "train.h"
+#include "learn/train.h"
 
 static scenario_t scn;
 static preset_t direct, hashed;

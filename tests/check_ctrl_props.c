@@ -23,7 +23,7 @@
 #include "rlarm_cmac.h"
 #include "rlarm_ctrl.h"
 #include "rlarm_prng.h"
-#include "train.h"
+#include "learn/train.h"
 
 static float mu_f32[2][RLARM_CMAC_CAPACITY];
 static int16_t mu_i16[2][RLARM_CMAC_CAPACITY];

@@ -16,9 +16,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli.h"
-#include "tables.h"
-#include "train.h"
+#include "app/cli.h"
+#include "io/crc32.h"
+#include "io/scenario_file.h"
+#include "io/tables.h"
+#include "learn/train.h"
 
 #define CAP ((size_t)RLARM_CMAC_CAPACITY * RLARM_FUNCS)
 #define HDR 188u            /* header bytes for J = 2 (tables.h) */
@@ -123,7 +125,7 @@ static void put_u32(unsigned char *p, uint32_t v)
 
 static void fix_crc(unsigned char *p, size_t n)
 {
-    put_u32(p + n - 4, tbl_crc32(0, p, n - 4));
+    put_u32(p + n - 4, crc32_ieee(0, p, n - 4));
 }
 
 /* tbl_parse must refuse p[0..n): -1, a one-line message, the outputs untouched. */

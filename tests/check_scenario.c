@@ -5,8 +5,10 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "arm.h"
-#include "scenario.h"
+#include "sim/arm.h"
+#include "io/scenario_file.h"
+#include "sim/scenario.h"
+#include "sim/scenario_check.h"
 
 /* Writes text to a fresh temporary file; its path goes into path (size 64). */
 static void write_tmp(char *path, const char *text)

@@ -5,9 +5,11 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "cli.h"
-#include "tables.h"
-#include "train.h"
+#include "app/cli.h"
+#include "io/crc32.h"
+#include "io/scenario_file.h"
+#include "io/tables.h"
+#include "learn/train.h"
 
 static scenario_t scn;
 static preset_t p2;
@@ -208,7 +210,7 @@ END_TEST
 
 START_TEST(crc32_check_value)
 {
-    ck_assert_uint_eq(tbl_crc32(0, "123456789", 9), 0xCBF43926u);
+    ck_assert_uint_eq(crc32_ieee(0, "123456789", 9), 0xCBF43926u);
 }
 END_TEST
 

@@ -27,7 +27,7 @@ fail() {
     exit 1
 }
 
-# Cycles recorded in a checkpoint (u32 at byte 160 of the format in trainer/tables.h).
+# Cycles recorded in a checkpoint (u32 at byte 160 of the format in trainer/io/tables.h).
 ckpt_cycles() {
     od -An -t u4 -j 160 -N 4 "$1" | tr -d ' '
 }

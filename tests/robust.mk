@@ -29,15 +29,15 @@ deps-fuzz:
 # the sanitizers; ASan's leak checker runs too (CK_FORK=no keeps one process).
 $(ASAN_DIR)/firmware/%.o: firmware/%.c Makefile $(ROBUST_MK) | deps-check
 	@mkdir -p $(dir $@)
-	$(CC) $(CORE_WARN) $(SAN) $(HOST_CFLAGS) -c $< -o $@
+	$(CC) $(CORE_WARN) $(SAN) $(HOST_CFLAGS) $(FW_INC) -c $< -o $@
 
 $(ASAN_DIR)/trainer/%.o: trainer/%.c Makefile $(ROBUST_MK) | deps-check
 	@mkdir -p $(dir $@)
-	$(CC) $(WARN) $(SAN) $(HOST_CFLAGS) -c $< -o $@
+	$(CC) $(call trainer_warn,$<) $(SAN) $(HOST_CFLAGS) $(INC) -c $< -o $@
 
 $(ASAN_DIR)/tests/%.o: tests/%.c Makefile $(ROBUST_MK) $(BUILD)/suites.inc | deps-check
 	@mkdir -p $(dir $@)
-	$(CC) $(WARN) $(TEST_WARN) $(SAN) $(HOST_CFLAGS) -I$(BUILD) $$(pkg-config --cflags check) -c $< -o $@
+	$(CC) $(WARN) $(TEST_WARN) $(SAN) $(HOST_CFLAGS) $(INC) -I$(BUILD) $$(pkg-config --cflags check) -c $< -o $@
 
 $(ASAN_DIR)/run_tests: $(ASAN_TEST_O) $(ASAN_LIB_O)
 	$(CC) $(CFLAGS) $(SAN) $^ -o $@ $$(pkg-config --libs check) -lm
@@ -93,7 +93,7 @@ TIDY_CHECKS := -*,bugprone-*,-bugprone-easily-swappable-parameters,$\
                clang-analyzer-*,-clang-analyzer-valist.Uninitialized,$\
                cert-err34-c,cert-flp30-c,cert-msc30-c,cert-msc50-c,cert-str34-c,$\
                misc-redundant-expression
-TIDY_SRC  := $(CORE_SRC) $(CTRL_SRC) $(TRAINER_SRC) trainer/main.c $(wildcard tests/fuzz/*.c)
+TIDY_SRC  := $(CORE_SRC) $(CTRL_SRC) $(TRAINER_SRC) trainer/app/main.c $(wildcard tests/fuzz/*.c)
 TIDY_ARGS := -std=c99 $(FPFLAGS) $(INC) -D_POSIX_C_SOURCE=200809L
 
 check-static: | deps-check
@@ -120,7 +120,7 @@ $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_LIB_SRC) Makefile $(ROBUST_MK) | 
 # sanitized objects of check-asan.
 $(FUZZ_DIR)/replay_%: tests/fuzz/fuzz_%.c tests/fuzz/replay.c $(ASAN_LIB_O) Makefile $(ROBUST_MK)
 	@mkdir -p $(dir $@)
-	$(CC) $(WARN) -Wno-missing-prototypes $(SAN) $(HOST_CFLAGS) $(filter %.c %.o,$^) -o $@ -lm
+	$(CC) $(WARN) -Wno-missing-prototypes $(SAN) $(HOST_CFLAGS) $(INC) $(filter %.c %.o,$^) -o $@ -lm
 
 check-fuzz-corpus: $(foreach t,$(FUZZ_TARGETS),$(FUZZ_DIR)/replay_$(t))
 	@for t in $(FUZZ_TARGETS); do \

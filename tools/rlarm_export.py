@@ -198,7 +198,7 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description="Write the firmware's C header of a tables file.")
-    ap.add_argument("tables", help="a tables file (trainer/tables.h format)")
+    ap.add_argument("tables", help="a tables file (trainer/io/tables.h format)")
     ap.add_argument("-o", "--out", required=True, help="header to write")
     ap.add_argument("--format", choices=("f32", "i16"), default="f32")
     ap.add_argument("--functions", choices=sorted(FUNC_SETS), default="mu,v",

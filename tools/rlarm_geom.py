@@ -6,7 +6,7 @@ downward vertical (counter-clockwise positive), theta2 the relative elbow angle:
 Obstacles are rectangles [x0, y0, x1, y1] (m); a collision is any point of
 either link inside one. Used for drawing and, when `rlarm cspace` is not
 available, for a numpy configuration-space map of the same definition as
-trainer/cspace.h (cell centres, 4-connected flood fill from both IK solutions).
+trainer/sim/cspace.h (cell centres, 4-connected flood fill from both IK solutions).
 """
 
 import collections
@@ -34,7 +34,7 @@ class Scenario:
 
     @classmethod
     def load(cls, path):
-        """Read the key = value scenario file of trainer/scenario.h over the
+        """Read the key = value scenario file of trainer/io/scenario_file.h over the
         defaults (the first `obstacle` line replaces the default obstacles).
         Keys the figures do not use are accepted and ignored."""
         s = cls()

@@ -1,6 +1,6 @@
 """rlarm_tables - read a trained-tables file (OUT/tables.bin) and evaluate its CMAC.
 
-The file format is trainer/tables.h's; the lookup is include/rlarm_cmac.h's, in
+The file format is trainer/io/tables.h's; the lookup is include/rlarm_cmac.h's, in
 float32 arithmetic as the C code does it, vectorized over any number of states:
 
     t = Tables.load("runs/last/tables.bin")   # checks magic, version, sizes, CRC-32
@@ -187,7 +187,7 @@ def write_tables(path_or_none, *, K, lo, width, q, size, weights, joints=2, kind
                  preset="test", scenario_hash=0, model=0, dt=0.02, torque_max=20.0,
                  params=(0.1, 0.1, 0.5, 0.95, 10.0, 1.0, 10.0, 20.0), queue_len=5, seed=1,
                  cycles=0, version=VERSION, crc=None):
-    """Write (and return) a tables file in trainer/tables.h's format: for tests and
+    """Write (and return) a tables file in trainer/io/tables.h's format: for tests and
     for tools that make tables. weights is [size, 1 + 2*joints]. crc=None computes it."""
     N = 2 * joints
     F = 1 + 2 * joints

@@ -15,7 +15,9 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "scenario.h"
+#include "io/scenario_file.h"
+#include "sim/scenario.h"
+#include "sim/scenario_check.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -20,7 +20,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "tables.h"
+#include "io/crc32.h"
+#include "io/tables.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -61,7 +62,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     check(p != NULL, "malloc");
     memcpy(p, data + 1, n);
     if ((mode & 1u) && n >= 4) {
-        const uint32_t crc = tbl_crc32(0, p, n - 4);
+        const uint32_t crc = crc32_ieee(0, p, n - 4);
         for (int i = 0; i < 4; i++)
             p[n - 4 + (size_t)i] = (unsigned char)(crc >> (8 * i));
     }

@@ -11,11 +11,9 @@
 #ifndef RLARM_EVAL_H
 #define RLARM_EVAL_H
 
-#include <stdio.h>
-#include "arm.h"
-#include "cspace.h"
 #include "rlarm_cmac.h"
-#include "tables.h"
+#include "sim/arm.h"
+#include "sim/cspace.h"
 
 #define EVAL_GRID 20
 #define EVAL_MAX_STARTS 4096
@@ -50,20 +48,16 @@ typedef struct {
 int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned long seed,
                 eval_start_t *out, int max);
 
-/* Run the policy from one start for at most s->max_steps steps. With trace != NULL,
- * write the trajectory as CSV rows (see eval_trace_header). Returns the policy's
- * non-zero code if it aborted, else 0. */
+/* Sees every step of a run: the state before the step, the torques the arm gets
+ * and V there, event "none"; then once the final state with zero torques, V there
+ * and the outcome name. t = step * dt, s. (io/csv.h writes it as a trace file.) */
+typedef void (*eval_trace_fn)(void *ctx, int step, double t, const arm_state_t *s,
+                              const double tau[2], double v, const char *event);
+
+/* Run the policy from one start for at most s->max_steps steps; trace (may be NULL)
+ * sees every step. Returns the policy's non-zero code if it aborted, else 0. */
 int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn policy, void *ctx,
-             FILE *trace, eval_result_t *res);
-
-/* Open trained tables for evaluation: the scenario (scn_default, or the file
- * scn_path when not NULL) takes the tables' model and must be the scenario they were
- * trained for. 0, or EXIT_BADARG after a one-line error "rlarm CMD: ...". */
-int eval_open(const char *cmd, const char *tables, const char *scn_path, scenario_t *scn,
-              tbl_meta_t *meta, float *w, size_t cap);
-
-/* The header line of a trace file. */
-const char *eval_trace_header(void);
+             eval_trace_fn trace, void *trace_ctx, eval_result_t *res);
 
 /* Outcome name: success, collision or timeout. */
 const char *eval_outcome_name(rl_event_kind_t k);

@@ -1,16 +1,16 @@
 /*
  * scenario.h - the task: arm model, time step, joint limits, torque limit,
- * destination and obstacles. A built-in default (PAPER-NOTES) and a key = value
- * file reader that validates every field.
+ * destination and obstacles, and the built-in default (PAPER-NOTES). The
+ * consistency checks are in scenario_check.h (they use the arm), the key = value
+ * file reader and the hash in io/scenario_file.h.
  */
 #ifndef RLARM_SCENARIO_H
 #define RLARM_SCENARIO_H
 
-#include <stddef.h>
-
 #define SCN_MAX_OBSTACLES 8
 /* arrive_speed that no arm reaches: success at any speed, the paper's task (rad/s) */
 #define SCN_NO_SPEED_LIMIT 1000.0
+#define SCN_PI 3.14159265358979323846
 
 typedef enum { ARM_MODEL_PAPER = 0, ARM_MODEL_RIGID = 1 } arm_model_t;
 
@@ -37,24 +37,5 @@ typedef struct {
 
 /* The default scenario of PAPER-NOTES. */
 void scn_default(scenario_t *s);
-
-/* Read key = value lines from path over a copy of *s (start from scn_default to
- * override only some fields). '#' starts a comment. Keys:
- *   model = paper|rigid       dt = S   substep = S   torque_max = NM   max_steps = N
- *   theta1_min, theta1_max, theta2_min, theta2_max = RAD
- *   dest = X, Y               tol = M   check_step = M   arrive_speed = RAD_PER_S
- *   obstacle = X0, Y0, X1, Y1 (each line adds one; the first obstacle line in a
- *                              file replaces the default obstacles)
- * On error returns -1, leaves *s unchanged and writes one line naming the file,
- * line, field and allowed range into err (size errlen). Returns 0 on success. */
-int scn_load(scenario_t *s, const char *path, char *err, size_t errlen);
-
-/* Whole-scenario consistency (substep <= dt, dt/substep whole, obstacles inside the
- * reachable disc, destination reachable, ...). 0, or -1 with a message in err. */
-int scn_validate(const scenario_t *s, char *err, size_t errlen);
-
-/* A stable 32-bit hash of every field (CRC-32 of a canonical text form): stored in
- * tables and checkpoints so that a file is only used with the scenario it was made for. */
-unsigned long scn_hash(const scenario_t *s);
 
 #endif /* RLARM_SCENARIO_H */

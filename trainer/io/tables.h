@@ -38,6 +38,7 @@
 #include "rlarm_cmac.h"
 #include "rlarm_learner.h"
 #include "rlarm_prng.h"
+#include "sim/scenario.h"
 
 #define TBL_MAGIC "RLARMTB"
 #define TBL_VERSION 1u
@@ -59,10 +60,6 @@ typedef struct {
     prng_t prng;                   /* generator after the last cycle */
 } tbl_meta_t;
 
-/* CRC-32 (reflected, polynomial 0xEDB88320, init and final xor 0xFFFFFFFF), continued
- * from crc (start with 0). crc32("123456789") = 0xCBF43926. */
-uint32_t tbl_crc32(uint32_t crc, const void *data, size_t n);
-
 /* Write meta and the weights w (layout.size * RLARM_FUNCS floats) to path atomically:
  * a temporary file in the same folder, flushed and fsync'ed, then renamed over path.
  * Non-finite weights (a diverged learner) are refused: nothing is written.
@@ -81,5 +78,11 @@ int tbl_load(const char *path, tbl_meta_t *meta, float *w, size_t cap, char *err
  * finite (checked before any is copied), dt and torque_max finite and > 0. */
 int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, float *w,
               size_t cap, char *err, size_t errlen);
+
+/* Open trained tables for use: the scenario (scn_default, or the file scn_path when
+ * not NULL) takes the tables' model and must be the scenario they were trained for
+ * (scn_hash). 0, or -1 with a message in err. */
+int tbl_open(const char *tables, const char *scn_path, scenario_t *scn, tbl_meta_t *meta,
+             float *w, size_t cap, char *err, size_t errlen);
 
 #endif /* RLARM_TABLES_H */

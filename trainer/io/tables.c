@@ -1,5 +1,5 @@
 /* tables.c - the tables/checkpoint file (format in tables.h). */
-#include "tables.h"
+#include "io/tables.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -9,25 +9,8 @@
 #include <string.h>
 #include <unistd.h>
 
-uint32_t tbl_crc32(uint32_t crc, const void *data, size_t n)
-{
-    static uint32_t table[256];
-    static int ready;
-    if (!ready) {
-        for (uint32_t i = 0; i < 256; i++) {
-            uint32_t c = i;
-            for (int k = 0; k < 8; k++)
-                c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-            table[i] = c;
-        }
-        ready = 1;
-    }
-    const unsigned char *p = data;
-    crc = ~crc;
-    for (size_t i = 0; i < n; i++)
-        crc = table[(crc ^ p[i]) & 0xffu] ^ (crc >> 8);
-    return ~crc;
-}
+#include "io/crc32.h"
+#include "io/scenario_file.h"
 
 /* ---- little-endian byte buffer ------------------------------------------ */
 
@@ -195,7 +178,7 @@ int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err
     put_header(&b, meta);
     for (size_t i = 0; i < nw; i++)
         put_f32(&b, w[i]);
-    put_u32(&b, tbl_crc32(0, b.p, b.n));
+    put_u32(&b, crc32_ieee(0, b.p, b.n));
 
     /* Atomic replace: a crash leaves either the old file or the new one. */
     char tmp[4096];
@@ -344,7 +327,7 @@ int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, 
                  header_bytes() + 4);
         return fail(err, errlen, name, msg);
     }
-    if (tbl_crc32(0, b.p, b.cap - 4) !=
+    if (crc32_ieee(0, b.p, b.cap - 4) !=
         ((uint32_t)b.p[b.cap - 4] | (uint32_t)b.p[b.cap - 3] << 8 |
          (uint32_t)b.p[b.cap - 2] << 16 | (uint32_t)b.p[b.cap - 1] << 24)) {
         if (memcmp(b.p, TBL_MAGIC, 8) != 0)
@@ -383,4 +366,20 @@ int tbl_load(const char *path, tbl_meta_t *meta, float *w, size_t cap, char *err
     const int rc = tbl_parse(b.p, b.cap, path, meta, w, cap, err, errlen);
     free(b.p);
     return rc;
+}
+
+int tbl_open(const char *tables, const char *scn_path, scenario_t *scn, tbl_meta_t *meta,
+             float *w, size_t cap, char *err, size_t errlen)
+{
+    scn_default(scn);
+    if (scn_path && scn_load(scn, scn_path, err, errlen) != 0)
+        return -1;
+    if (tbl_load(tables, meta, w, cap, err, errlen) != 0)
+        return -1;
+    scn->model = (arm_model_t)meta->model;
+    if (meta->scenario_hash != (uint32_t)scn_hash(scn)) {
+        snprintf(err, errlen, "%s: trained for another scenario (pass its --scenario)", tables);
+        return -1;
+    }
+    return 0;
 }

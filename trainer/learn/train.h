@@ -6,7 +6,7 @@
 #define RLARM_TRAIN_H
 
 #include <stdint.h>
-#include "arm.h"
+#include "sim/arm.h"
 #include "rlarm_cmac.h"
 #include "rlarm_learner.h"
 #include "rlarm_prng.h"

@@ -8,10 +8,10 @@
  * the trig of a substep's end state is shared by its collision check and by the
  * first stage of the next substep.
  */
-#include "arm.h"
+#include "sim/arm.h"
 
 #include <math.h>
-#include "trig.h"
+#include "sim/trig.h"
 
 /* Appendix A.2, exactly as printed. */
 static const double M11 = ARM_M1 * ARM_L1 * ARM_L1 / 6.0 + 0.5 * ARM_M2 * ARM_L1 * ARM_L1 +

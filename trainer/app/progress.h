@@ -12,7 +12,4 @@ void progress_show(const char *fmt, ...)
 /* End the progress line (a newline) if one was shown. */
 void progress_done(void);
 
-/* Seconds of a monotonic clock. */
-double progress_now(void);
-
 #endif /* RLARM_PROGRESS_H */

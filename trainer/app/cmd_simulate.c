@@ -12,8 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "arm.h"
-#include "cli.h"
+#include "sim/arm.h"
+#include "app/cli.h"
 
 #define SIM_CMD "simulate"
 #define SIM_MAX_STEPS 1000000L

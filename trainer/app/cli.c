@@ -1,5 +1,5 @@
 /* cli.c - argument parsing shared by the subcommands (see cli.h). */
-#include "cli.h"
+#include "app/cli.h"
 
 #include <errno.h>
 #include <math.h>

@@ -9,16 +9,16 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "cli.h"
-#include "progress.h"
-#include "tables.h"
-#include "train.h"
+#include "app/cli.h"
+#include "app/progress.h"
+#include "io/clock.h"
+#include "io/csv.h"
+#include "io/scenario_file.h"
+#include "io/tables.h"
+#include "learn/train.h"
+#include "sim/scenario_check.h"
 
 #define CMD "train"
-#define LOG_HEADER                                                                          \
-    "cycle,successes,collisions,timeouts,steps,mean_return,obstacle_hits,limit_hits,"       \
-    "speed_penalties,arrival_speed,wall_s\n"
-
 static volatile sig_atomic_t interrupted;
 
 static void on_sigint(int sig)
@@ -196,38 +196,6 @@ static void remove_stale_temps(const char *dir)
     globfree(&g);
 }
 
-/* Keep the log's header and its first `cycles` rows, atomically: the rows after the
- * checkpoint are run again and would otherwise appear twice. */
-static int truncate_log(const char *path, uint32_t cycles)
-{
-    FILE *in = fopen(path, "r");
-    if (!in)
-        return cli_error(CMD, "%s: cannot open to resume: %s", path, strerror(errno)), -1;
-    char tmp[1200], line[1024];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *out = fopen(tmp, "w");
-    if (!out) {
-        fclose(in);
-        return cli_error(CMD, "%s: cannot write: %s", tmp, strerror(errno)), -1;
-    }
-    uint32_t rows = 0;
-    int ok = fgets(line, sizeof line, in) && !strcmp(line, LOG_HEADER);
-    if (ok)
-        fputs(line, out);
-    while (ok && rows < cycles && fgets(line, sizeof line, in)) {
-        fputs(line, out);
-        rows++;
-    }
-    fclose(in);
-    ok = ok && rows == cycles;
-    if (fclose(out) != 0 || !ok || rename(tmp, path) != 0) {
-        unlink(tmp);
-        return cli_error(CMD, "%s: has %u rows, the checkpoint needs %u", path, rows, cycles),
-               -1;
-    }
-    return 0;
-}
-
 static int setup_new(run_t *r)
 {
     if (preset_get(r->o.preset, &r->scn, (uint32_t)r->o.size, &r->preset) != 0)
@@ -285,34 +253,26 @@ static int setup_resume(run_t *r, uint32_t *done)
         return cli_error(CMD, "--cycles: the checkpoint already has %u cycles (allowed: at "
                               "least that)", m.cycles), -1;
     remove_stale_temps(r->dir);
-    return truncate_log(r->log_path, m.cycles);
-}
-
-static int log_row(FILE *log, uint32_t cycle, const train_stats_t *s, double wall)
-{
-    const double trials = s->trials ? (double)s->trials : 1.0;
-    fprintf(log, "%u,%u,%u,%u,%llu,%.6f,%u,%u,%u,%.6f,%.3f\n", cycle, s->successes,
-            s->obstacle_hits + s->limit_hits, s->timeouts, (unsigned long long)s->steps,
-            s->return_sum / trials, s->obstacle_hits, s->limit_hits, s->speed_penalties,
-            s->successes ? s->arrival_speed_sum / s->successes : 0.0, wall);
-    return fflush(log) == 0 ? 0 : -1;
+    if (csv_log_truncate(r->log_path, m.cycles, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err), -1;
+    return 0;
 }
 
 static int train_loop(run_t *r, uint32_t done, FILE *log)
 {
     const uint32_t total = (uint32_t)r->o.cycles;
-    const double t0 = progress_now();
+    const double t0 = clock_now_s();
     uint64_t steps = 0;
     for (uint32_t c = done + 1; c <= total; c++) {
         train_stats_t s;
         memset(&s, 0, sizeof s);
-        const double c0 = progress_now();
+        const double c0 = clock_now_s();
         trainer_cycle(&r->t, (uint32_t)r->o.trials, &s);
-        const double wall = progress_now() - c0;
+        const double wall = clock_now_s() - c0;
         steps += s.steps;
-        if (log_row(log, c, &s, wall) != 0)
+        if (csv_log_row(log, c, &s, wall) != 0)
             return cli_error(CMD, "%s: write failed", r->log_path), 1;
-        const double el = progress_now() - t0;
+        const double el = clock_now_s() - t0;
         progress_show("%s cycle %u/%u  successes %u  collisions %u  timeouts %u  %.2f Msteps/s",
                       r->preset.name, c, total, s.successes, s.obstacle_hits + s.limit_hits,
                       s.timeouts, el > 0 ? (double)steps / el * 1e-6 : 0.0);
@@ -357,7 +317,7 @@ int cmd_train(int argc, char **argv)
     if (!log)
         return cli_error(CMD, "%s: cannot write: %s", r.log_path, strerror(errno)), 1;
     if (!r.o.resume)
-        fputs(LOG_HEADER, log);
+        fputs(CSV_LOG_HEADER, log);
     signal(SIGINT, on_sigint);
     const int rc = train_loop(&r, done, log);
     signal(SIGINT, SIG_DFL);

@@ -1,5 +1,5 @@
 /* train.c - the training loop of Section 8.2 (see train.h). */
-#include "train.h"
+#include "learn/train.h"
 
 #include <math.h>
 #include <string.h>

@@ -11,7 +11,7 @@
 #ifndef RLARM_ARM_H
 #define RLARM_ARM_H
 
-#include "scenario.h"
+#include "sim/scenario.h"
 #include "rlarm_reward.h"
 
 /* Masses (kg), lengths (m) and g of Appendix A.3. */

@@ -1,9 +1,8 @@
 /* progress.c - see progress.h. */
-#include "progress.h"
+#include "app/progress.h"
 
 #include <stdarg.h>
 #include <stdio.h>
-#include <time.h>
 #include <unistd.h>
 
 static int shown;
@@ -26,11 +25,4 @@ void progress_done(void)
     if (shown)
         fputc('\n', stderr);
     shown = 0;
-}
-
-double progress_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }

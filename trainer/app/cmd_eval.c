@@ -5,9 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "eval.h"
-#include "tables.h"
+#include "app/cli.h"
+#include "io/csv.h"
+#include "io/tables.h"
+#include "learn/eval.h"
 
 #define CMD "eval"
 
@@ -182,26 +183,6 @@ static void print_log_summary(FILE *f, const char *dir, const char *preset)
             steps[c200] / 5000.0, is1 ? "~20" : "~23");
 }
 
-static int write_eval_csv(const char *dir, const eval_start_t *st, const eval_result_t *res,
-                          int n)
-{
-    char path[1100];
-    snprintf(path, sizeof path, "%s/eval.csv", dir);
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return cli_error(CMD, "%s: cannot write: %s", path, strerror(errno)), -1;
-    fputs("start,theta1,theta2,label,outcome,steps,arrival_speed,torque_change\n", f);
-    for (int i = 0; i < n; i++) {
-        fprintf(f, "%s,%.6f,%.6f,%s,%s,%d,", st[i].name, st[i].th[0], st[i].th[1],
-                st[i].label == CS_REACHABLE ? "reachable" : "trapped",
-                eval_outcome_name(res[i].outcome), res[i].steps);
-        if (res[i].outcome == RL_EV_SUCCESS)
-            fprintf(f, "%.4f", res[i].arrival_speed);
-        fprintf(f, ",%.4f\n", res[i].torque_change);
-    }
-    return fclose(f) == 0 ? 0 : -1;
-}
-
 int cmd_eval(int argc, char **argv)
 {
     const char *tables = "runs/last/tables.bin", *out = NULL, *trace = NULL, *scn_path = NULL;
@@ -239,8 +220,10 @@ int cmd_eval(int argc, char **argv)
     static scenario_t scn;
     static cspace_t map;
     tbl_meta_t meta;
-    if (eval_open(CMD, tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0]))
-        return EXIT_BADARG;
+    char err[512];
+    if (tbl_open(tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0], err,
+                 sizeof err) != 0)
+        return cli_error(CMD, "%s", err);
     if (out && !trace)
         trace = "motion1,motion2"; /* Section 8.4's two motions, for the figures */
     cspace_build(&map, &scn);
@@ -256,14 +239,14 @@ int cmd_eval(int argc, char **argv)
             snprintf(path, sizeof path, "%s/trace_%s.csv", out, starts[i].name);
             if (!(tf = fopen(path, "w")))
                 return cli_error(CMD, "%s: cannot write: %s", path, strerror(errno)), 1;
-            fputs(eval_trace_header(), tf);
+            fputs(csv_trace_header, tf);
         }
-        eval_run(&scn, &starts[i], eval_greedy, &g, tf, &results[i]);
+        eval_run(&scn, &starts[i], eval_greedy, &g, tf ? csv_trace_row : NULL, tf, &results[i]);
         if (tf && fclose(tf) != 0)
             return cli_error(CMD, "trace: write failed"), 1;
     }
-    if (out && write_eval_csv(out, starts, results, n) != 0)
-        return 1;
+    if (out && csv_eval_write(out, starts, results, n, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err), 1;
     tally_t reach, all;
     tally(starts, results, n, 1, &reach);
     tally(starts, results, n, 0, &all);

@@ -10,25 +10,19 @@
  * the host integrates. Start by start, outcome, steps and every torque's bits must
  * equal the host reference's; any difference fails the command (exit 1).
  */
-#include <errno.h>
-#include <poll.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
 
-#include "cli.h"
-#include "eval.h"
+#include "app/cli.h"
+#include "io/clock.h"
+#include "io/pil_link.h"
+#include "io/tables.h"
+#include "learn/eval.h"
+#include "learn/train.h"
 #include "rlarm_ctrl.h"
-#include "tables.h"
-#include "train.h"
 
 #define CMD "pil"
-#define PIL_TIMEOUT_MS 20000
 
 static void usage(void)
 {
@@ -55,35 +49,10 @@ typedef struct {
     int max_steps;         /* room per start */
     int start;             /* current start */
     int step;              /* current step */
-    /* PIL */
-    int to_fw, from_fw;    /* pipes to and from qemu */
-    char buf[4096];        /* received bytes not yet consumed */
-    size_t have;           /* bytes in buf */
+    pil_link_t link;       /* PIL: the firmware under qemu */
     long mismatches;       /* steps whose torques or flags differ */
     long steps_checked;    /* steps compared */
-    double wait_s;         /* time spent waiting for the firmware */
 } pil_ctx_t;
-
-static uint32_t f2u(float f)
-{
-    uint32_t u;
-    memcpy(&u, &f, sizeof u);
-    return u;
-}
-
-static float u2f(uint32_t u)
-{
-    float f;
-    memcpy(&f, &u, sizeof f);
-    return f;
-}
-
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static int host_policy(void *vctx, const arm_state_t *s, double tau[2], double *v)
 {
@@ -93,8 +62,8 @@ static int host_policy(void *vctx, const arm_state_t *s, double tau[2], double *
     const uint32_t flags = ctrl_step(&c->ctrl, x, t);
     if (c->step < c->max_steps) {
         uint32_t *r = c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) * 3u;
-        r[0] = f2u(t[0]);
-        r[1] = f2u(t[1]);
+        r[0] = pil_f2u(t[0]);
+        r[1] = pil_f2u(t[1]);
         r[2] = flags;
     }
     c->step++;
@@ -105,96 +74,17 @@ static int host_policy(void *vctx, const arm_state_t *s, double tau[2], double *
     return 0;
 }
 
-/* One line from the firmware into line (NUL-terminated, no newline). 0, or -1 on
- * timeout, EOF or overflow. */
-static int fw_line(pil_ctx_t *c, char *line, size_t cap)
-{
-    const double t0 = now_s();
-    for (;;) {
-        char *nl = memchr(c->buf, '\n', c->have);
-        if (nl) {
-            const size_t n = (size_t)(nl - c->buf);
-            if (n + 1 > cap)
-                return -1;
-            memcpy(line, c->buf, n);
-            line[n] = '\0';
-            if (n && line[n - 1] == '\r')
-                line[n - 1] = '\0';
-            memmove(c->buf, nl + 1, c->have - n - 1);
-            c->have -= n + 1;
-            c->wait_s += now_s() - t0;
-            return 0;
-        }
-        if (c->have == sizeof c->buf)
-            return -1;
-        struct pollfd p = {c->from_fw, POLLIN, 0};
-        const int r = poll(&p, 1, PIL_TIMEOUT_MS);
-        if (r <= 0)
-            return -1;
-        const ssize_t got = read(c->from_fw, c->buf + c->have, sizeof c->buf - c->have);
-        if (got <= 0)
-            return -1;
-        c->have += (size_t)got;
-    }
-}
-
-static int fw_send(pil_ctx_t *c, const char *text)
-{
-    size_t n = strlen(text);
-    while (n) {
-        const ssize_t w = write(c->to_fw, text, n);
-        if (w < 0 && errno == EINTR)
-            continue;
-        if (w <= 0)
-            return -1;
-        text += w;
-        n -= (size_t)w;
-    }
-    return 0;
-}
-
-/* Parse the words of line after prefix: n fields, each "KEY=HEX" or "HEX" (key given
- * as "" when bare), hexadecimal with at most 8 digits. Further space-separated words
- * may follow (the banner carries more than the host checks). 0 on a match. */
-static int parse_hex_fields(const char *line, const char *prefix, const char *const keys[],
-                            int n, uint32_t out[])
-{
-    const size_t lp = strlen(prefix);
-    if (strncmp(line, prefix, lp) != 0)
-        return -1;
-    const char *p = line + lp;
-    for (int k = 0; k < n; k++) {
-        if (*p != ' ')
-            return -1;
-        p++;
-        const size_t lk = strlen(keys[k]);
-        if (strncmp(p, keys[k], lk) != 0)
-            return -1;
-        p += lk;
-        char *end;
-        errno = 0;
-        const unsigned long v = strtoul(p, &end, 16);
-        if (end == p || end - p > 8 || errno != 0 || v > 0xffffffffUL)
-            return -1;
-        out[k] = (uint32_t)v;
-        p = end;
-    }
-    return *p == '\0' || *p == '\n' || *p == ' ' ? 0 : -1;
-}
-
 static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v)
 {
     pil_ctx_t *c = vctx;
     float x[RLARM_INPUTS];
-    char out[128], line[128];
-    trainer_input(s, x);
-    snprintf(out, sizeof out, "S %08x %08x %08x %08x\n", (unsigned)f2u(x[0]), (unsigned)f2u(x[1]),
-             (unsigned)f2u(x[2]), (unsigned)f2u(x[3]));
-    if (fw_send(c, out) != 0 || fw_line(c, line, sizeof line) != 0)
-        return cli_error(CMD, "firmware did not answer at start %d step %d", c->start, c->step), 3;
-    static const char *const bare[3] = {"", "", ""};
+    char line[128];
     uint32_t tf[3];
-    if (parse_hex_fields(line, "T", bare, 3, tf) != 0)
+    trainer_input(s, x);
+    const int rc = pil_link_step(&c->link, x, tf, line, sizeof line);
+    if (rc == -1)
+        return cli_error(CMD, "firmware did not answer at start %d step %d", c->start, c->step), 3;
+    if (rc != 0)
         return cli_error(CMD, "firmware said '%s' at start %d step %d", line, c->start, c->step), 3;
     if (c->step < c->max_steps) {
         const uint32_t *r =
@@ -211,71 +101,11 @@ static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v
         }
     }
     c->step++;
-    tau[0] = u2f(tf[0]);
-    tau[1] = u2f(tf[1]);
+    tau[0] = pil_u2f(tf[0]);
+    tau[1] = pil_u2f(tf[1]);
     if (v)
         *v = 0.0;
     return 0;
-}
-
-/* CRC-32 of the layout as tools/rlarm_export.py's RLARM_TABLES_LAYOUT_ID. */
-static uint32_t layout_id(const cmac_layout_t *L)
-{
-    unsigned char b[12 + 12 * RLARM_INPUTS], *p = b;
-    const uint32_t head[3] = {RLARM_CMAC_K, L->size, L->hashed};
-    for (int i = 0; i < 3; i++, p += 4)
-        for (int k = 0; k < 4; k++)
-            p[k] = (unsigned char)(head[i] >> (8 * k));
-    for (int part = 0; part < 3; part++)
-        for (int i = 0; i < RLARM_INPUTS; i++, p += 4) {
-            const uint32_t u = part == 0 ? f2u(L->lo[i]) : part == 1 ? f2u(L->width[i]) : L->q[i];
-            for (int k = 0; k < 4; k++)
-                p[k] = (unsigned char)(u >> (8 * k));
-        }
-    return tbl_crc32(0, b, sizeof b);
-}
-
-/* The CRC-32 stored at the end of a tables file. */
-static int file_crc(const char *path, uint32_t *crc)
-{
-    unsigned char b[4] = {0, 0, 0, 0};
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    const int ok = fseek(f, -4L, SEEK_END) == 0 && fread(b, 1, 4, f) == 4;
-    fclose(f);
-    if (!ok)
-        return -1;
-    *crc = (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
-    return ok ? 0 : -1;
-}
-
-static pid_t start_qemu(const char *qemu, const char *elf, int *to, int *from)
-{
-    int in[2], out[2];
-    if (pipe(in) != 0 || pipe(out) != 0)
-        return -1;
-    const pid_t pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        dup2(in[0], 0);
-        dup2(out[1], 1);
-        close(in[0]);
-        close(in[1]);
-        close(out[0]);
-        close(out[1]);
-        execlp(qemu, qemu, "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-serial",
-               "stdio", "-semihosting-config", "enable=on,target=native", "-kernel", elf,
-               (char *)NULL);
-        fprintf(stderr, "rlarm pil: cannot run %s: %s\n", qemu, strerror(errno));
-        _exit(127);
-    }
-    close(in[0]);
-    close(out[1]);
-    *to = in[1];
-    *from = out[0];
-    return pid;
 }
 
 typedef struct {
@@ -328,8 +158,10 @@ int cmd_pil(int argc, char **argv)
     static scenario_t scn;
     static cspace_t map;
     tbl_meta_t meta;
-    if (eval_open(CMD, tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0]))
-        return EXIT_BADARG;
+    char err[512];
+    if (tbl_open(tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0], err,
+                 sizeof err) != 0)
+        return cli_error(CMD, "%s", err);
 
     /* The descriptor, as the exporter writes it into the header. */
     static ctrl_tables_t tab;
@@ -376,10 +208,10 @@ int cmd_pil(int argc, char **argv)
         ctrl_reset(&ctx.ctrl);
         ctx.start = i;
         ctx.step = 0;
-        eval_run(&scn, &starts[i], host_policy, &ctx, NULL, &host_res[i]);
+        eval_run(&scn, &starts[i], host_policy, &ctx, NULL, NULL, &host_res[i]);
         faults += (long)ctx.ctrl.faults;
         eval_result_t gr;
-        eval_run(&scn, &starts[i], eval_greedy, &g, NULL, &gr);
+        eval_run(&scn, &starts[i], eval_greedy, &g, NULL, NULL, &gr);
         greedy_same += gr.outcome == host_res[i].outcome && gr.steps == host_res[i].steps;
     }
     counts_t hc;
@@ -400,44 +232,40 @@ int cmd_pil(int argc, char **argv)
     }
 
     /* Processor in the loop. */
-    signal(SIGPIPE, SIG_IGN);
-    const pid_t pid = start_qemu(qemu, elf, &ctx.to_fw, &ctx.from_fw);
-    if (pid < 0)
+    if (pil_link_start(&ctx.link, qemu, elf) != 0)
         return cli_error(CMD, "cannot start %s", qemu), 1;
     char line[256];
     int bad = 0;
     uint32_t crc = 0;
-    if (fw_line(&ctx, line, sizeof line) != 0) {
-        cli_error(CMD, "%s: no banner from the firmware", elf);
+    pil_banner_t bn;
+    const int brc = pil_link_banner(&ctx.link, &bn, line, sizeof line);
+    if (brc == -1) {
+        cli_error(CMD, "%s: no banner from the firmware (is %s runnable?)", elf, qemu);
         bad = 1;
-    } else {
-        static const char *const keys[4] = {"fmt=", "layout=", "crc=", "size="};
-        uint32_t bn[4];
-        if (parse_hex_fields(line, "RLARM-PIL 1", keys, 4, bn) != 0) {
-            cli_error(CMD, "%s: unexpected banner '%s'", elf, line);
-            bad = 1;
-        } else if (file_crc(tables, &crc) != 0 || bn[2] != crc || bn[1] != layout_id(&meta.layout) ||
-                   bn[0] != tab.format || bn[3] != size) {
-            cli_error(CMD, "%s was built from other tables or format (banner '%s'; %s: crc %08x "
-                      "layout %08x format %u)",
-                      elf, line, tables, (unsigned)crc, (unsigned)layout_id(&meta.layout),
-                      (unsigned)tab.format);
-            bad = 1;
-        }
+    } else if (brc != 0) {
+        cli_error(CMD, "%s: unexpected banner '%s'", elf, line);
+        bad = 1;
+    } else if (pil_file_crc(tables, &crc) != 0 || bn.crc != crc ||
+               bn.layout_id != pil_layout_id(&meta.layout) || bn.format != tab.format ||
+               bn.size != size) {
+        cli_error(CMD, "%s was built from other tables or format (banner '%s'; %s: crc %08x "
+                  "layout %08x format %u)",
+                  elf, line, tables, (unsigned)crc, (unsigned)pil_layout_id(&meta.layout),
+                  (unsigned)tab.format);
+        bad = 1;
     }
     int same_outcome = 0, same_steps = 0;
-    const double t0 = now_s();
+    const double t0 = clock_now_s();
     for (int i = 0; i < n && !bad; i++) {
         eval_result_t r;
-        if (fw_send(&ctx, "R\n") != 0 || fw_line(&ctx, line, sizeof line) != 0 ||
-            strcmp(line, "OK") != 0) {
+        if (pil_link_reset(&ctx.link) != 0) {
             cli_error(CMD, "firmware did not reset at start %d", i);
             bad = 1;
             break;
         }
         ctx.start = i;
         ctx.step = 0;
-        if (eval_run(&scn, &starts[i], pil_policy, &ctx, NULL, &r) != 0) {
+        if (eval_run(&scn, &starts[i], pil_policy, &ctx, NULL, NULL, &r) != 0) {
             bad = 1;
             break;
         }
@@ -449,22 +277,8 @@ int cmd_pil(int argc, char **argv)
                     starts[i].name, eval_outcome_name(host_res[i].outcome), host_res[i].steps,
                     eval_outcome_name(r.outcome), r.steps);
     }
-    const double wall = now_s() - t0;
-    fw_send(&ctx, "Q\n");
-    close(ctx.to_fw);
-    int status = 0;
-    for (int k = 0; k < 100; k++) {
-        if (waitpid(pid, &status, WNOHANG) == pid)
-            break;
-        if (k == 99) {
-            kill(pid, SIGKILL);
-            waitpid(pid, &status, 0);
-        }
-        const struct timespec pause = {0, 20000000L};
-        nanosleep(&pause, NULL);
-    }
-    close(ctx.from_fw);
-    const int exit_ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    const double wall = clock_now_s() - t0;
+    const int exit_ok = pil_link_stop(&ctx.link);
     const int ok = !bad && same_outcome == n && same_steps == n && ctx.mismatches == 0 && exit_ok;
     printf("pil %s: firmware %s under %s: outcome equal %d/%d, steps equal %d/%d, torques and "
            "flags bit-equal at %ld/%ld steps, qemu exit %s; %.1f us per step round trip\n",

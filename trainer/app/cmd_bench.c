@@ -12,9 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "progress.h"
-#include "train.h"
+#include "app/cli.h"
+#include "app/progress.h"
+#include "learn/train.h"
 #include <time.h>
 
 #define CMD "bench"

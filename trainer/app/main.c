@@ -2,7 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli.h"
+#include "app/cli.h"
 
 static void usage(FILE *f)
 {

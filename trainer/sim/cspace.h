@@ -7,7 +7,7 @@
 #ifndef RLARM_CSPACE_H
 #define RLARM_CSPACE_H
 
-#include "scenario.h"
+#include "sim/scenario.h"
 
 #define CSPACE_N 240 /* grid cells per joint over the joint box */
 

@@ -1,10 +1,10 @@
 /* eval.c - greedy evaluation from a fixed start set (see eval.h). */
-#include "eval.h"
+#include "learn/eval.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
-#include "cli.h"
-#include "train.h"
+#include "learn/train.h"
 
 /* Section 8.4's two motions: tip (0.36, 0.20) between B and C in the top right, and
  * tip (0.30, -0.15) below C on the right, each at an IK solution that is free. */
@@ -69,27 +69,6 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
     return n;
 }
 
-int eval_open(const char *cmd, const char *tables, const char *scn_path, scenario_t *scn,
-              tbl_meta_t *meta, float *w, size_t cap)
-{
-    char err[512];
-    scn_default(scn);
-    if (scn_path && scn_load(scn, scn_path, err, sizeof err) != 0)
-        return cli_error(cmd, "%s", err);
-    if (tbl_load(tables, meta, w, cap, err, sizeof err) != 0)
-        return cli_error(cmd, "%s", err);
-    scn->model = (arm_model_t)meta->model;
-    if (meta->scenario_hash != (uint32_t)scn_hash(scn))
-        return cli_error(cmd, "%s: trained for another scenario (pass its --scenario)", tables);
-    return 0;
-}
-
-const char *eval_trace_header(void)
-{
-    return "step,t,theta1,theta1dot,theta2,theta2dot,tau1,tau2,V,elbow_x,elbow_y,tip_x,tip_y,"
-           "event\n";
-}
-
 const char *eval_outcome_name(rl_event_kind_t k)
 {
     switch (k) {
@@ -103,18 +82,8 @@ const char *eval_outcome_name(rl_event_kind_t k)
     }
 }
 
-static void trace_row(FILE *f, int step, double dt, const arm_state_t *s, const double tau[2],
-                      double v, const char *event)
-{
-    double elbow[2], tip[2];
-    arm_fk(s->th, elbow, tip);
-    fprintf(f, "%d,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f,%.6f,%.6f,%s\n", step,
-            step * dt, s->th[0], s->thd[0], s->th[1], s->thd[1], tau[0], tau[1], v, elbow[0],
-            elbow[1], tip[0], tip[1], event);
-}
-
 int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn policy, void *ctx,
-             FILE *trace, eval_result_t *res)
+             eval_trace_fn trace, void *trace_ctx, eval_result_t *res)
 {
     arm_state_t st = {{start->th[0], start->th[1]}, {0.0, 0.0}};
     rl_event_t ev = {RL_EV_NONE, 0, {0.0f, 0.0f}};
@@ -134,7 +103,7 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
             prev[j] = tau[j];
         }
         if (trace)
-            trace_row(trace, step, s->dt, &st, tau, v, "none");
+            trace(trace_ctx, step, step * s->dt, &st, tau, v, "none");
         arm_step(s, &st, tau, 0, &ev);
         if (reward_terminal(ev.kind)) {
             step++;
@@ -150,7 +119,7 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
         const double zero[2] = {0.0, 0.0};
         double vend = 0.0, ignored[2];
         policy(ctx, &st, ignored, &vend);
-        trace_row(trace, step, s->dt, &st, zero, vend, eval_outcome_name(res->outcome));
+        trace(trace_ctx, step, step * s->dt, &st, zero, vend, eval_outcome_name(res->outcome));
     }
     return 0;
 }

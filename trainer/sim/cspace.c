@@ -3,9 +3,9 @@
  * every cell centre, then a breadth-first 4-connected flood fill from the cells
  * of the destination's IK solutions. Iterative, with a fixed-size queue.
  */
-#include "cspace.h"
+#include "sim/cspace.h"
 
-#include "arm.h"
+#include "sim/arm.h"
 
 #define CS_CELLS (CSPACE_N * CSPACE_N)
 

@@ -2,8 +2,9 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "cli.h"
-#include "cspace.h"
+#include "app/cli.h"
+#include "io/scenario_file.h"
+#include "sim/cspace.h"
 
 #define CMD "cspace"
 

@@ -1,0 +1,40 @@
+/*
+ * csv.h - the CSV files of a run: the training log (DIR/log.csv), the evaluation
+ * (DIR/eval.csv) and trajectory traces (DIR/trace_<start>.csv). Columns are
+ * documented in the README; tools/rlarm_io.py reads them.
+ */
+#ifndef RLARM_CSV_H
+#define RLARM_CSV_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include "learn/eval.h"
+#include "learn/train.h"
+
+/* The header line of log.csv, newline included. */
+#define CSV_LOG_HEADER                                                                      \
+    "cycle,successes,collisions,timeouts,steps,mean_return,obstacle_hits,limit_hits,"       \
+    "speed_penalties,arrival_speed,wall_s\n"
+
+/* One log.csv row for cycle `cycle` (stats st, wall seconds), flushed. 0, or -1 when
+ * the write failed. */
+int csv_log_row(FILE *log, uint32_t cycle, const train_stats_t *st, double wall);
+
+/* Keep the log's header and its first `cycles` rows, atomically (a temporary file
+ * renamed over it): a resumed run repeats the rows after its checkpoint. 0, or -1
+ * with a message in err. */
+int csv_log_truncate(const char *path, uint32_t cycles, char *err, size_t errlen);
+
+/* Write DIR's eval.csv: one row per start. 0, or -1 with a message in err. */
+int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t *res, int n,
+                   char *err, size_t errlen);
+
+/* The header line of a trace file, newline included. */
+extern const char csv_trace_header[];
+
+/* An eval_trace_fn: one trace row into the FILE * ctx. */
+void csv_trace_row(void *file, int step, double t, const arm_state_t *s, const double tau[2],
+                   double v, const char *event);
+
+#endif /* RLARM_CSV_H */

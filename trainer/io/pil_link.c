@@ -1,0 +1,223 @@
+/* pil_link.c - the host end of the PIL link (see pil_link.h). */
+#include "io/pil_link.h"
+
+#include <errno.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "io/clock.h"
+#include "io/crc32.h"
+
+uint32_t pil_f2u(float f)
+{
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+float pil_u2f(uint32_t u)
+{
+    float f;
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+/* One line from the firmware into line (NUL-terminated, no newline). 0, or -1 on
+ * timeout, EOF or overflow. */
+static int fw_line(pil_link_t *c, char *line, size_t cap)
+{
+    const double t0 = clock_now_s();
+    for (;;) {
+        char *nl = memchr(c->buf, '\n', c->have);
+        if (nl) {
+            const size_t n = (size_t)(nl - c->buf);
+            if (n + 1 > cap)
+                return -1;
+            memcpy(line, c->buf, n);
+            line[n] = '\0';
+            if (n && line[n - 1] == '\r')
+                line[n - 1] = '\0';
+            memmove(c->buf, nl + 1, c->have - n - 1);
+            c->have -= n + 1;
+            c->wait_s += clock_now_s() - t0;
+            return 0;
+        }
+        if (c->have == sizeof c->buf)
+            return -1;
+        struct pollfd p = {c->from_fw, POLLIN, 0};
+        const int r = poll(&p, 1, PIL_TIMEOUT_MS);
+        if (r <= 0)
+            return -1;
+        const ssize_t got = read(c->from_fw, c->buf + c->have, sizeof c->buf - c->have);
+        if (got <= 0)
+            return -1;
+        c->have += (size_t)got;
+    }
+}
+
+static int fw_send(pil_link_t *c, const char *text)
+{
+    size_t n = strlen(text);
+    while (n) {
+        const ssize_t w = write(c->to_fw, text, n);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0)
+            return -1;
+        text += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+/* Parse the words of line after prefix: n fields, each "KEY=HEX" or "HEX" (key given
+ * as "" when bare), hexadecimal with at most 8 digits. Further space-separated words
+ * may follow (the banner carries more than the host checks). 0 on a match. */
+static int parse_hex_fields(const char *line, const char *prefix, const char *const keys[],
+                            int n, uint32_t out[])
+{
+    const size_t lp = strlen(prefix);
+    if (strncmp(line, prefix, lp) != 0)
+        return -1;
+    const char *p = line + lp;
+    for (int k = 0; k < n; k++) {
+        if (*p != ' ')
+            return -1;
+        p++;
+        const size_t lk = strlen(keys[k]);
+        if (strncmp(p, keys[k], lk) != 0)
+            return -1;
+        p += lk;
+        char *end;
+        errno = 0;
+        const unsigned long v = strtoul(p, &end, 16);
+        if (end == p || end - p > 8 || errno != 0 || v > 0xffffffffUL)
+            return -1;
+        out[k] = (uint32_t)v;
+        p = end;
+    }
+    return *p == '\0' || *p == '\n' || *p == ' ' ? 0 : -1;
+}
+
+int pil_link_start(pil_link_t *l, const char *qemu, const char *elf)
+{
+    int in[2], out[2];
+    signal(SIGPIPE, SIG_IGN);
+    l->have = 0;
+    l->wait_s = 0.0;
+    if (pipe(in) != 0 || pipe(out) != 0)
+        return -1;
+    const pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        dup2(in[0], 0);
+        dup2(out[1], 1);
+        close(in[0]);
+        close(in[1]);
+        close(out[0]);
+        close(out[1]);
+        execlp(qemu, qemu, "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-serial",
+               "stdio", "-semihosting-config", "enable=on,target=native", "-kernel", elf,
+               (char *)NULL);
+        _exit(127); /* the parent sees no banner and a failed exit */
+    }
+    close(in[0]);
+    close(out[1]);
+    l->pid = pid;
+    l->to_fw = in[1];
+    l->from_fw = out[0];
+    return 0;
+}
+
+int pil_link_banner(pil_link_t *l, pil_banner_t *b, char *line, size_t cap)
+{
+    static const char *const keys[4] = {"fmt=", "layout=", "crc=", "size="};
+    uint32_t bn[4];
+    if (fw_line(l, line, cap) != 0)
+        return -1;
+    if (parse_hex_fields(line, "RLARM-PIL 1", keys, 4, bn) != 0)
+        return -2;
+    b->format = bn[0];
+    b->layout_id = bn[1];
+    b->crc = bn[2];
+    b->size = bn[3];
+    return 0;
+}
+
+int pil_link_reset(pil_link_t *l)
+{
+    char line[64];
+    if (fw_send(l, "R\n") != 0 || fw_line(l, line, sizeof line) != 0 || strcmp(line, "OK") != 0)
+        return -1;
+    return 0;
+}
+
+int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], char *line,
+                  size_t cap)
+{
+    static const char *const bare[3] = {"", "", ""};
+    char out[128];
+    snprintf(out, sizeof out, "S %08x %08x %08x %08x\n", (unsigned)pil_f2u(x[0]),
+             (unsigned)pil_f2u(x[1]), (unsigned)pil_f2u(x[2]), (unsigned)pil_f2u(x[3]));
+    if (fw_send(l, out) != 0 || fw_line(l, line, cap) != 0)
+        return -1;
+    return parse_hex_fields(line, "T", bare, 3, tf) != 0 ? -2 : 0;
+}
+
+int pil_link_stop(pil_link_t *l)
+{
+    int status = 0;
+    fw_send(l, "Q\n");
+    close(l->to_fw);
+    for (int k = 0; k < 100; k++) {
+        if (waitpid(l->pid, &status, WNOHANG) == l->pid)
+            break;
+        if (k == 99) {
+            kill(l->pid, SIGKILL);
+            waitpid(l->pid, &status, 0);
+        }
+        const struct timespec pause = {0, 20000000L};
+        nanosleep(&pause, NULL);
+    }
+    close(l->from_fw);
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+uint32_t pil_layout_id(const cmac_layout_t *L)
+{
+    unsigned char b[12 + 12 * RLARM_INPUTS], *p = b;
+    const uint32_t head[3] = {RLARM_CMAC_K, L->size, L->hashed};
+    for (int i = 0; i < 3; i++, p += 4)
+        for (int k = 0; k < 4; k++)
+            p[k] = (unsigned char)(head[i] >> (8 * k));
+    for (int part = 0; part < 3; part++)
+        for (int i = 0; i < RLARM_INPUTS; i++, p += 4) {
+            const uint32_t u = part == 0   ? pil_f2u(L->lo[i])
+                               : part == 1 ? pil_f2u(L->width[i])
+                                           : L->q[i];
+            for (int k = 0; k < 4; k++)
+                p[k] = (unsigned char)(u >> (8 * k));
+        }
+    return crc32_ieee(0, b, sizeof b);
+}
+
+int pil_file_crc(const char *path, uint32_t *crc)
+{
+    unsigned char b[4] = {0, 0, 0, 0};
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    const int ok = fseek(f, -4L, SEEK_END) == 0 && fread(b, 1, 4, f) == 4;
+    fclose(f);
+    if (!ok)
+        return -1;
+    *crc = (uint32_t)b[0] | (uint32_t)b[1] << 8 | (uint32_t)b[2] << 16 | (uint32_t)b[3] << 24;
+    return 0;
+}

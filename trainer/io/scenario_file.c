@@ -1,0 +1,273 @@
+/*
+ * scenario_file.c - the key = value reader and the scenario hash (see
+ * scenario_file.h). Keys, ranges and the whole-scenario checks are the model's
+ * (sim/scenario_check.h).
+ */
+#include "io/scenario_file.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/crc32.h"
+#include "sim/scenario_check.h"
+
+#define SCN_LINE_MAX 512
+
+
+
+/* Reader state: the copy being filled and where each field was last set. */
+typedef struct {
+    scenario_t s;
+    int line_of[SCN_F_COUNT]; /* 0: not set by the file */
+    int line;             /* current line */
+} scn_reader_t;
+
+static char *trim(char *p)
+{
+    while (*p == ' ' || *p == '\t')
+        p++;
+    char *end = p + strlen(p);
+    while (end > p && (end[-1] == ' ' || end[-1] == '\t' || end[-1] == '\r' || end[-1] == '\n'))
+        *--end = '\0';
+    return p;
+}
+
+/* Exactly n comma-separated finite numbers in field f's range. */
+static int parse_numbers(char *text, int n, scn_field_t f, double *out, scn_fail_t *e)
+{
+    char *p = text;
+    for (int k = 0; k < n; k++) {
+        char *end;
+        errno = 0;
+        double v = strtod(p, &end);
+        while (*end == ' ' || *end == '\t')
+            end++;
+        if (end == p || errno != 0 || !isfinite(v) || *end != (k + 1 < n ? ',' : '\0'))
+            return scn_fail(e, f, 0, "'%s' is not %d comma-separated number%s in [%g, %g]", text,
+                        n, n > 1 ? "s" : "", scn_field_range[f].lo, scn_field_range[f].hi);
+        if (!scn_in_range(f, v))
+            return scn_fail(e, f, 0, "%.17g is not in the allowed range [%g, %g]", v,
+                        scn_field_range[f].lo, scn_field_range[f].hi);
+        out[k] = v;
+        p = end + 1;
+    }
+    return 0;
+}
+
+static int set_model(scn_reader_t *r, const char *v, scn_fail_t *e)
+{
+    if (strcmp(v, "paper") == 0)
+        r->s.model = ARM_MODEL_PAPER;
+    else if (strcmp(v, "rigid") == 0)
+        r->s.model = ARM_MODEL_RIGID;
+    else
+        return scn_fail(e, SCN_F_MODEL, 0, "'%s' is not a model (allowed: paper, rigid)", v);
+    return 0;
+}
+
+static int set_max_steps(scn_reader_t *r, const char *v, scn_fail_t *e)
+{
+    char *end;
+    errno = 0;
+    long n = strtol(v, &end, 10);
+    if (end == v || *end != '\0' || errno != 0 || n < 1 || n > 1000000)
+        return scn_fail(e, SCN_F_MAXSTEPS, 0,
+                        "'%s' is not an integer in the allowed range [1, 1000000]", v);
+    r->s.max_steps = (int)n;
+    return 0;
+}
+
+static int add_obstacle(scn_reader_t *r, char *v, scn_fail_t *e)
+{
+    double x[4];
+    if (parse_numbers(v, 4, SCN_F_OBS, x, e) != 0)
+        return -1;
+    if (r->line_of[SCN_F_OBS] == 0)
+        r->s.n_obstacles = 0; /* the file's first obstacle replaces the defaults */
+    if (r->s.n_obstacles >= SCN_MAX_OBSTACLES)
+        return scn_fail(e, SCN_F_OBS, 0, "more than %d obstacles (allowed range: 0 to %d)",
+                    SCN_MAX_OBSTACLES, SCN_MAX_OBSTACLES);
+    scn_rect_t rect = {x[0], x[1], x[2], x[3]};
+    if (scn_check_obstacle(&rect, e) != 0)
+        return -1;
+    r->s.obs[r->s.n_obstacles++] = rect;
+    return 0;
+}
+
+/* Where a number-valued key stores its values. */
+static double *field_ptr(scenario_t *s, scn_field_t f)
+{
+    switch (f) {
+    case SCN_F_DT: return &s->dt;
+    case SCN_F_SUBSTEP: return &s->substep;
+    case SCN_F_TORQUE: return &s->torque_max;
+    case SCN_F_TH1MIN: return &s->th_min[0];
+    case SCN_F_TH1MAX: return &s->th_max[0];
+    case SCN_F_TH2MIN: return &s->th_min[1];
+    case SCN_F_TH2MAX: return &s->th_max[1];
+    case SCN_F_DEST: return s->dest;
+    case SCN_F_TOL: return &s->tol;
+    case SCN_F_CHECK: return &s->check_step;
+    case SCN_F_ARRIVE: return &s->arrive_speed;
+    default: return NULL;
+    }
+}
+
+static int set_field(scn_reader_t *r, const char *key, char *val, scn_fail_t *e)
+{
+    int f = 0;
+    while (f < SCN_F_COUNT && strcmp(key, scn_field_name[f]) != 0)
+        f++;
+    if (f == SCN_F_COUNT) {
+        scn_fail(e, SCN_F_COUNT, 0,
+                 "unknown key (allowed: model, dt, substep, torque_max, max_steps, "
+                 "theta1_min, theta1_max, theta2_min, theta2_max, dest, tol, "
+                 "check_step, arrive_speed, obstacle)");
+        snprintf(e->name, sizeof e->name, "%.39s", key);
+        return -1;
+    }
+    if (f != SCN_F_OBS && r->line_of[f] != 0)
+        return scn_fail(e, (scn_field_t)f, 0, "set twice (first on line %d; allowed: once)",
+                    r->line_of[f]);
+    int rc;
+    if (f == SCN_F_MODEL)
+        rc = set_model(r, val, e);
+    else if (f == SCN_F_MAXSTEPS)
+        rc = set_max_steps(r, val, e);
+    else if (f == SCN_F_OBS)
+        rc = add_obstacle(r, val, e);
+    else
+        rc = parse_numbers(val, f == SCN_F_DEST ? 2 : 1, (scn_field_t)f,
+                           field_ptr(&r->s, (scn_field_t)f), e);
+    if (rc == 0)
+        r->line_of[f] = r->line;
+    return rc;
+}
+
+/* One line: blank, a comment, or KEY = VALUE. */
+static int read_line(scn_reader_t *r, char *buf, scn_fail_t *e)
+{
+    char *hash = strchr(buf, '#');
+    if (hash != NULL)
+        *hash = '\0';
+    char *p = trim(buf);
+    if (*p == '\0')
+        return 0;
+    char *eq = strchr(p, '=');
+    if (eq == NULL) {
+        scn_fail(e, SCN_F_COUNT, 0,
+                 "'%.60s' is not KEY = VALUE (allowed: KEY = VALUE, or a # comment)", p);
+        return -1;
+    }
+    *eq = '\0';
+    char *key = trim(p);
+    char *val = trim(eq + 1);
+    return set_field(r, key, val, e);
+}
+
+/* The line to blame for a consistency failure: the named field's, else the
+ * latest line of the fields involved, else the end of the file. */
+static int blame_line(const scn_reader_t *r, const scn_fail_t *e)
+{
+    if (e->field < SCN_F_COUNT && r->line_of[e->field] != 0)
+        return r->line_of[e->field];
+    int line = 0;
+    for (int f = 0; f < SCN_F_COUNT; f++)
+        if ((e->involved & SCN_BIT(f)) && r->line_of[f] > line)
+            line = r->line_of[f];
+    return line != 0 ? line : r->line;
+}
+
+/* getline, not fgets: it reports the true length, so that a NUL byte or an overlong
+ * line is refused instead of silently cutting the line short. */
+static int read_file(scn_reader_t *r, FILE *fp, scn_fail_t *e)
+{
+    char *buf = NULL;
+    size_t cap = 0;
+    ssize_t n;
+    int rc = 0;
+    while (rc == 0 && (n = getline(&buf, &cap, fp)) >= 0) {
+        r->line++;
+        if ((size_t)n > SCN_LINE_MAX - 2)
+            rc = scn_fail(e, SCN_F_COUNT, 0, "longer than %d characters (allowed: shorter)",
+                      SCN_LINE_MAX - 2);
+        else if (memchr(buf, '\0', (size_t)n) != NULL)
+            rc = scn_fail(e, SCN_F_COUNT, 0, "holds a NUL byte (allowed: text)");
+        else
+            rc = read_line(r, buf, e);
+    }
+    if (rc == 0 && ferror(fp))
+        rc = scn_fail(e, SCN_F_COUNT, 0, "read error: %s", strerror(errno));
+    free(buf);
+    return rc;
+}
+
+int scn_load(scenario_t *s, const char *path, char *err, size_t errlen)
+{
+    scn_reader_t r;
+    scn_fail_t e;
+    memset(&r, 0, sizeof r);
+    r.s = *s;
+    FILE *fp = fopen(path, "r");
+    if (fp == NULL) {
+        if (err != NULL && errlen > 0)
+            snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        return -1;
+    }
+    int rc = read_file(&r, fp, &e);
+    fclose(fp);
+    int line = r.line;
+    if (rc == 0 && scn_check(&r.s, &e) != 0) {
+        rc = -1;
+        line = blame_line(&r, &e);
+    }
+    if (rc != 0) {
+        if (err != NULL && errlen > 0)
+            snprintf(err, errlen, "%s:%d: %s: %s", path, line, e.name, e.msg);
+        return -1;
+    }
+    *s = r.s;
+    return 0;
+}
+
+/* ---- hash ---------------------------------------------------------------------- */
+
+/* Appends "name=%.17g\n" lines: the canonical text the hash is taken over. */
+static size_t put(char *buf, size_t len, size_t cap, const char *name, double v)
+{
+    int n = snprintf(buf + len, cap - len, "%s=%.17g\n", name, v);
+    return n > 0 && (size_t)n < cap - len ? len + (size_t)n : cap;
+}
+
+unsigned long scn_hash(const scenario_t *s)
+{
+    char buf[2048];
+    size_t n = 0, cap = sizeof buf;
+    n = put(buf, n, cap, "model", (double)s->model);
+    n = put(buf, n, cap, "dt", s->dt);
+    n = put(buf, n, cap, "substep", s->substep);
+    n = put(buf, n, cap, "torque_max", s->torque_max);
+    n = put(buf, n, cap, "theta1_min", s->th_min[0]);
+    n = put(buf, n, cap, "theta1_max", s->th_max[0]);
+    n = put(buf, n, cap, "theta2_min", s->th_min[1]);
+    n = put(buf, n, cap, "theta2_max", s->th_max[1]);
+    n = put(buf, n, cap, "dest_x", s->dest[0]);
+    n = put(buf, n, cap, "dest_y", s->dest[1]);
+    n = put(buf, n, cap, "tol", s->tol);
+    n = put(buf, n, cap, "check_step", s->check_step);
+    n = put(buf, n, cap, "arrive_speed", s->arrive_speed);
+    n = put(buf, n, cap, "max_steps", (double)s->max_steps);
+    n = put(buf, n, cap, "n_obstacles", (double)s->n_obstacles);
+    for (int k = 0; k < s->n_obstacles && k < SCN_MAX_OBSTACLES; k++) {
+        n = put(buf, n, cap, "x0", s->obs[k].x0);
+        n = put(buf, n, cap, "y0", s->obs[k].y0);
+        n = put(buf, n, cap, "x1", s->obs[k].x1);
+        n = put(buf, n, cap, "y1", s->obs[k].y1);
+    }
+    if (n > cap - 1)
+        n = cap - 1; /* cannot happen: 2 KB holds 46 lines of at most 36 characters */
+    return (unsigned long)crc32_ieee(0, buf, n); /* CRC-32 of crc32.h */
+}

@@ -1,0 +1,211 @@
+/*
+ * scenario_check.c - the consistency checks of a scenario (see scenario_check.h).
+ * The destination and room checks use the arm's kinematics and collision test.
+ */
+#include "sim/scenario_check.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+
+#include "sim/arm.h"
+
+#define SCN_REACH (ARM_L1 + ARM_L2) /* radius of the reachable disc, m */
+
+/* ---- fields ------------------------------------------------------------------ */
+
+
+const char *const scn_field_name[SCN_F_COUNT] = {
+    [SCN_F_MODEL] = "model",          [SCN_F_DT] = "dt",
+    [SCN_F_SUBSTEP] = "substep",      [SCN_F_TORQUE] = "torque_max",
+    [SCN_F_MAXSTEPS] = "max_steps",   [SCN_F_TH1MIN] = "theta1_min",
+    [SCN_F_TH1MAX] = "theta1_max",    [SCN_F_TH2MIN] = "theta2_min",
+    [SCN_F_TH2MAX] = "theta2_max",    [SCN_F_DEST] = "dest",
+    [SCN_F_TOL] = "tol",              [SCN_F_CHECK] = "check_step",
+    [SCN_F_ARRIVE] = "arrive_speed",
+    [SCN_F_OBS] = "obstacle",
+};
+
+/* Allowed range of each number-valued field: wide enough for any sensible task,
+ * narrow enough that a step never needs an absurd number of substeps or checks. */
+const scn_range_t scn_field_range[SCN_F_COUNT] = {
+    [SCN_F_DT] = {1e-4, 1.0},          [SCN_F_SUBSTEP] = {1e-5, 1.0},
+    [SCN_F_TORQUE] = {1e-3, 1000.0},   [SCN_F_MAXSTEPS] = {1.0, 1000000.0},
+    [SCN_F_TH1MIN] = {0.0, 2.0 * SCN_PI}, [SCN_F_TH1MAX] = {0.0, 2.0 * SCN_PI},
+    [SCN_F_TH2MIN] = {-SCN_PI, SCN_PI}, [SCN_F_TH2MAX] = {-SCN_PI, SCN_PI},
+    [SCN_F_DEST] = {-SCN_REACH, SCN_REACH}, [SCN_F_TOL] = {1e-4, 0.2},
+    [SCN_F_CHECK] = {1e-3, 0.1},       [SCN_F_OBS] = {-2.0, 2.0},
+    [SCN_F_ARRIVE] = {0.01, SCN_NO_SPEED_LIMIT},
+};
+
+#define SCN_MAX_SUBSTEPS 1000 /* dt / substep */
+
+
+int scn_fail(scn_fail_t *e, scn_field_t f, unsigned involved, const char *fmt, ...)
+{
+    va_list ap;
+    e->field = f;
+    e->involved = f < SCN_F_COUNT ? involved | SCN_BIT(f) : involved;
+    snprintf(e->name, sizeof e->name, "%s", f < SCN_F_COUNT ? scn_field_name[f] : "line");
+    va_start(ap, fmt);
+    vsnprintf(e->msg, sizeof e->msg, fmt, ap);
+    va_end(ap);
+    return -1;
+}
+
+int scn_in_range(scn_field_t f, double v)
+{
+    return v >= scn_field_range[f].lo && v <= scn_field_range[f].hi;
+}
+
+/* ---- consistency ------------------------------------------------------------- */
+
+/* 1 when the closed rectangle meets the disc |p| <= SCN_REACH: its point nearest
+ * the shoulder is within reach. */
+static int rect_meets_reach(const scn_rect_t *r)
+{
+    double x = r->x0 > 0.0 ? r->x0 : (r->x1 < 0.0 ? r->x1 : 0.0);
+    double y = r->y0 > 0.0 ? r->y0 : (r->y1 < 0.0 ? r->y1 : 0.0);
+    return x * x + y * y <= SCN_REACH * SCN_REACH;
+}
+
+int scn_check_obstacle(const scn_rect_t *r, scn_fail_t *e)
+{
+    const double v[4] = {r->x0, r->y0, r->x1, r->y1};
+    for (int k = 0; k < 4; k++)
+        if (!scn_in_range(SCN_F_OBS, v[k]))
+            return scn_fail(e, SCN_F_OBS, 0, "%.17g is not in the allowed range [%g, %g] m", v[k],
+                        scn_field_range[SCN_F_OBS].lo, scn_field_range[SCN_F_OBS].hi);
+    if (!(r->x0 < r->x1 && r->y0 < r->y1))
+        return scn_fail(e, SCN_F_OBS, 0,
+                        "needs X0 < X1 and Y0 < Y1 (allowed: a non-empty rectangle)");
+    if (!rect_meets_reach(r))
+        return scn_fail(e, SCN_F_OBS, 0,
+                        "outside the reachable disc (allowed range: must meet |p| <= %g m)",
+                        SCN_REACH);
+    return 0;
+}
+
+/* Every number in its own range (a scenario built in code skips the reader). */
+static int check_ranges(const scenario_t *s, scn_fail_t *e)
+{
+    const struct {
+        scn_field_t f;
+        double v;
+    } v[] = {{SCN_F_DT, s->dt},
+             {SCN_F_SUBSTEP, s->substep},
+             {SCN_F_TORQUE, s->torque_max},
+             {SCN_F_MAXSTEPS, s->max_steps},
+             {SCN_F_TH1MIN, s->th_min[0]},
+             {SCN_F_TH1MAX, s->th_max[0]},
+             {SCN_F_TH2MIN, s->th_min[1]},
+             {SCN_F_TH2MAX, s->th_max[1]},
+             {SCN_F_DEST, s->dest[0]},
+             {SCN_F_DEST, s->dest[1]},
+             {SCN_F_TOL, s->tol},
+             {SCN_F_CHECK, s->check_step},
+             {SCN_F_ARRIVE, s->arrive_speed}};
+    if (s->model != ARM_MODEL_PAPER && s->model != ARM_MODEL_RIGID)
+        return scn_fail(e, SCN_F_MODEL, 0, "unknown model (allowed: paper, rigid)");
+    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
+        if (!scn_in_range(v[k].f, v[k].v))
+            return scn_fail(e, v[k].f, 0, "%.17g is not in the allowed range [%g, %g]", v[k].v,
+                        scn_field_range[v[k].f].lo, scn_field_range[v[k].f].hi);
+    if (s->n_obstacles < 0 || s->n_obstacles > SCN_MAX_OBSTACLES)
+        return scn_fail(e, SCN_F_OBS, 0, "%d obstacles (allowed range: 0 to %d)", s->n_obstacles,
+                    SCN_MAX_OBSTACLES);
+    for (int k = 0; k < s->n_obstacles; k++)
+        if (scn_check_obstacle(&s->obs[k], e) != 0)
+            return -1;
+    return 0;
+}
+
+static int check_timing(const scenario_t *s, scn_fail_t *e)
+{
+    double r = s->dt / s->substep;
+    if (s->substep > s->dt)
+        return scn_fail(e, SCN_F_SUBSTEP, SCN_BIT(SCN_F_DT),
+                    "%.17g is more than dt = %.17g (allowed range: (0, dt])", s->substep, s->dt);
+    if (fabs(r - floor(r + 0.5)) > 1e-9)
+        return scn_fail(e, SCN_F_SUBSTEP, SCN_BIT(SCN_F_DT),
+                    "dt / substep = %.17g is not a whole number (allowed: dt a whole multiple)", r);
+    if (r > SCN_MAX_SUBSTEPS + 0.5)
+        return scn_fail(e, SCN_F_SUBSTEP, SCN_BIT(SCN_F_DT),
+                        "dt / substep = %.17g (allowed range: 1 to %d)", r, SCN_MAX_SUBSTEPS);
+    return 0;
+}
+
+static int check_limits(const scenario_t *s, scn_fail_t *e)
+{
+    if (!(s->th_min[0] < s->th_max[0]))
+        return scn_fail(e, SCN_F_TH1MAX, SCN_BIT(SCN_F_TH1MIN),
+                        "%.17g is not above theta1_min = %.17g", s->th_max[0], s->th_min[0]);
+    if (!(s->th_min[1] < s->th_max[1]))
+        return scn_fail(e, SCN_F_TH2MAX, SCN_BIT(SCN_F_TH2MIN),
+                        "%.17g is not above theta2_min = %.17g", s->th_max[1], s->th_min[1]);
+    return 0;
+}
+
+/* At least one IK solution of D inside the joint box and collision-free. */
+static int check_dest(const scenario_t *s, scn_fail_t *e)
+{
+    const unsigned inv = SCN_BIT(SCN_F_TH1MIN) | SCN_BIT(SCN_F_TH1MAX) | SCN_BIT(SCN_F_TH2MIN) |
+                         SCN_BIT(SCN_F_TH2MAX) | SCN_BIT(SCN_F_OBS);
+    double sol[2][2];
+    rl_event_t ev;
+    if (arm_ik(s, s->dest, sol) < 0)
+        return scn_fail(e, SCN_F_DEST, 0,
+                        "(%.17g, %.17g) is out of reach (allowed: %g <= |D| <= %g m)", s->dest[0],
+                        s->dest[1], fabs(ARM_L1 - ARM_L2), SCN_REACH);
+    for (int k = 0; k < 2; k++)
+        if (!arm_collides(s, sol[k], &ev))
+            return 0;
+    return scn_fail(e, SCN_F_DEST, inv,
+                "(%.17g, %.17g): no inverse-kinematics solution is inside the joint limits and "
+                "collision-free (allowed: at least one)",
+                s->dest[0], s->dest[1]);
+}
+
+/* Room to train: enough collision-free starts away from D on a coarse grid of the
+ * joint box (training draws starts by rejection and would never find one). */
+#define ROOM_GRID 50
+#define ROOM_MIN 25
+
+static int check_room(const scenario_t *s, scn_fail_t *e)
+{
+    const unsigned inv = SCN_BIT(SCN_F_TH1MIN) | SCN_BIT(SCN_F_TH1MAX) | SCN_BIT(SCN_F_TH2MIN) |
+                         SCN_BIT(SCN_F_TH2MAX) | SCN_BIT(SCN_F_DEST) | SCN_BIT(SCN_F_TOL);
+    int free_n = 0;
+    for (int i = 0; i < ROOM_GRID; i++)
+        for (int j = 0; j < ROOM_GRID; j++) {
+            const double th[2] = {
+                s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (i + 0.5) / ROOM_GRID,
+                s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (j + 0.5) / ROOM_GRID};
+            free_n += arm_start_ok(s, th);
+        }
+    if (free_n >= ROOM_MIN)
+        return 0;
+    return scn_fail(e, SCN_F_OBS, inv,
+                "only %d of %d configurations on a grid are free starts (collision-free, away "
+                "from dest; allowed: at least %d)",
+                free_n, ROOM_GRID * ROOM_GRID, ROOM_MIN);
+}
+
+int scn_check(const scenario_t *s, scn_fail_t *e)
+{
+    if (check_ranges(s, e) != 0 || check_timing(s, e) != 0 || check_limits(s, e) != 0 ||
+        check_dest(s, e) != 0 || check_room(s, e) != 0)
+        return -1;
+    return 0;
+}
+
+int scn_validate(const scenario_t *s, char *err, size_t errlen)
+{
+    scn_fail_t e;
+    if (scn_check(s, &e) == 0)
+        return 0;
+    if (err != NULL && errlen > 0)
+        snprintf(err, errlen, "%s: %s", e.name, e.msg);
+    return -1;
+}
+
