@@ -4,11 +4,11 @@
 #include <math.h>
 #include <string.h>
 
-#include "ctab.h"
+#include "io/ctab.h"
 #include "rlarm_agent.h"
 #include "rlarm_ctrl.h"
 #include "rlarm_reward.h"
-#include "train.h"
+#include "learn/train.h"
 
 static scenario_t scn;
 static preset_t direct, hashed;

@@ -8,8 +8,8 @@
 #include "rlarm_cmac.h"
 #include "rlarm_ctrl.h"
 #include "rlarm_prng.h"
-#include "ctab.h"
-#include "train.h"
+#include "io/ctab.h"
+#include "learn/train.h"
 
 static scenario_t scn;
 static preset_t direct, hashed;

@@ -6,8 +6,8 @@
 #define RLARM_TRAIN_H
 
 #include <stdint.h>
-#include "arm.h"
 #include "rlarm_agent.h"
+#include "sim/arm.h"
 #include "rlarm_cmac.h"
 #include "rlarm_learner.h"
 #include "rlarm_prng.h"

@@ -1,5 +1,5 @@
 /* ctab.c - controller descriptors from cell-major weights (see ctab.h). */
-#include "ctab.h"
+#include "io/ctab.h"
 
 #include <string.h>
 
