@@ -74,29 +74,47 @@ rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st)
     return trainer_trial_from(t, &arm, st);
 }
 
+/* agent_step as a trainer_learn_fn. */
+static int agent_learn(void *ctx, const float *x, float r, int end, float *tau)
+{
+    agent_step(ctx, x, r, end, tau);
+    return 0;
+}
+
 rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train_stats_t *st)
 {
-    const scenario_t *s = t->scn;
-    agent_t *a = &t->agent;
+    rl_event_kind_t end;
+    agent_reset(&t->agent);
+    (void)trainer_episode(t->scn, t->step, start, agent_learn, &t->agent, st, &end);
+    return end;
+}
+
+int trainer_episode(const scenario_t *s, trainer_step_fn step_fn, const arm_state_t *start,
+                    trainer_learn_fn learn, void *ctx, train_stats_t *st, rl_event_kind_t *out)
+{
     arm_state_t arm = *start;
     float x[RLARM_INPUTS], tau[RLARM_JOINTS];
     double ret = 0.0;
     rl_event_kind_t end = RL_EV_NONE;
+    int rc;
 
-    agent_reset(a);
+    *out = RL_EV_NONE;
     trainer_input(&arm, x);
-    agent_step(a, x, 0.0f, AGENT_GO, tau);
     st->trials++;
+    if ((rc = learn(ctx, x, 0.0f, AGENT_GO, tau)) != 0)
+        return rc;
     for (int step = 0; step < s->max_steps; step++) {
         const double torque[2] = {tau[0], tau[1]};
         rl_event_t ev;
-        t->step(s, &arm, torque, 0, &ev);
+        step_fn(s, &arm, torque, 0, &ev);
         const float r = reward_schedule(&ev);
         const int terminal = reward_terminal(ev.kind);
         trainer_input(&arm, x);
-        agent_step(a, x, r,
+        rc = learn(ctx, x, r,
                    terminal ? AGENT_TERMINAL : step + 1 < s->max_steps ? AGENT_GO : AGENT_TIMEOUT,
                    tau);
+        if (rc != 0)
+            return rc;
         st->steps++;
         ret += (double)r;
         if (ev.kind == RL_EV_NONE && r < 0.0f)
@@ -123,7 +141,8 @@ rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train
     if (end == RL_EV_SUCCESS)
         st->arrival_speed_sum += fabs(arm.thd[0]) + fabs(arm.thd[1]);
     st->return_sum += ret;
-    return end;
+    *out = end;
+    return 0;
 }
 
 void trainer_cycle(trainer_t *t, uint32_t n, train_stats_t *st)

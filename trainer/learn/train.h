@@ -64,6 +64,20 @@ rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st);
  * Adds its outcome to st and returns its final event kind, as trainer_trial. */
 rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train_stats_t *st);
 
+/* Who learns in an episode: called at each state x with the reward r of the
+ * transition that led there and how it ended (AGENT_GO, AGENT_TERMINAL or
+ * AGENT_TIMEOUT, as agent_step); with AGENT_GO it writes the torques to apply (the
+ * arm saturates them). Returns 0, or non-zero to abort (a failed link). */
+typedef int (*trainer_learn_fn)(void *ctx, const float *x, float r, int end, float *tau);
+
+/* The trial loop of Section 8.2 for any learner: from `start`, the arm moved by
+ * step_fn for at most s->max_steps control steps, learn called at every state and
+ * once more at the end. Adds the outcome to st and sets *end to the final event
+ * kind (RL_EV_NONE for a timeout). 0, or learn's non-zero code (st then counts the
+ * trial but not its outcome). trainer_trial_from is this with the trainer's agent. */
+int trainer_episode(const scenario_t *s, trainer_step_fn step_fn, const arm_state_t *start,
+                    trainer_learn_fn learn, void *ctx, train_stats_t *st, rl_event_kind_t *end);
+
 /* n trials (one cycle is 5,000). */
 void trainer_cycle(trainer_t *t, uint32_t n, train_stats_t *st);
 
