@@ -43,6 +43,7 @@
 #ifndef RLARM_CTRL_H
 #define RLARM_CTRL_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include "rlarm_config.h"
 #include "rlarm_cmac.h"
@@ -57,7 +58,7 @@
 
 /* Version of the descriptor the generated headers fill; a header of another
  * version stops the build with #error. */
-#define CTRL_TABLES_VERSION 1
+#define CTRL_TABLES_VERSION 2
 
 /* Default sensor and actuator limits of the default scenario (PAPER-NOTES): the
  * joint box pi/4..7pi/4, -3pi/4..3pi/4 rad widened by a margin, a rate bound well
@@ -93,6 +94,8 @@
 #define CTRL_E_LIMITS (-4) /* a limit not finite, min > max, a bound not > 0, or so far
                               outside the CMAC that its fine cell overflows 2^30 */
 #define CTRL_E_LEARN (-5)  /* learning needs all RLARM_FUNCS tables, or bad params */
+#define CTRL_E_CRC (-6)    /* the arrays' CRC-32 is not the descriptor's crc32: corrupted
+                              flash (or tables edited after export) */
 
 /* Fault flags of one step (ORed; 0 = a good step). A step with any flag outputs 0 Nm. */
 #define CTRL_FAULT_NONFINITE 0x1u /* some input is NaN or infinite */
@@ -111,6 +114,10 @@ typedef struct {
     const float *f32[RLARM_FUNCS];        /* per function f (RLARM_F_*): size floats, or NULL */
     const int16_t *i16[RLARM_FUNCS];      /* per function f: size int16, or NULL */
     float scale[RLARM_FUNCS];             /* int16: value of one unit of function f's table */
+    float dt;                             /* s: the control period the tables were trained
+                                             for; ctrl_step must be called every dt */
+    uint32_t crc32;                       /* ctrl_tables_crc32 of the arrays, checked by
+                                             ctrl_init */
 } ctrl_tables_t;
 
 /* What the controller accepts and outputs. */
@@ -147,11 +154,24 @@ typedef struct {
 #endif
 } ctrl_instance_t;
 
+/* CRC-32 (IEEE 802.3, reflected, as zlib's crc32) of n bytes at data, continuing
+ * from crc (start with 0); crc32("123456789") = 0xCBF43926. */
+uint32_t ctrl_crc32(uint32_t crc, const void *data, size_t n);
+
+/* The CRC-32 a descriptor's crc32 must hold: ctrl_crc32 over, for f = 0 ..
+ * RLARM_FUNCS - 1 and only the functions present in tab->format, the bytes (in
+ * memory order: little-endian on every target of rlarm) of the float32 array f,
+ * or of the int16 scale f followed by the int16 array f. The exporter writes the
+ * same value (RLARM_TABLES_ARRAYS_CRC32); a host that builds a descriptor in RAM
+ * sets crc32 = ctrl_tables_crc32(tab) once its arrays are final. */
+uint32_t ctrl_tables_crc32(const ctrl_tables_t *tab);
+
 /* The RLARM_CTRL_* defaults above. */
 void ctrl_limits_default(ctrl_limits_t *lim);
 
 /* Attach tables tab and limits lim (copied) to c and reset it. CTRL_OK, or a
- * CTRL_E_* code (c is then unusable). */
+ * CTRL_E_* code (c is then unusable). It reads every array once, for the CRC
+ * check (CTRL_E_CRC): call it at boot, not in the control loop. */
 int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t *lim);
 
 /* Zero the counters (and, when learning, forget the pending visit and traces). */

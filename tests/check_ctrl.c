@@ -43,6 +43,9 @@ static void fill(const cmac_layout_t *L, float a)
         ti.scale[RLARM_F_MU(j)] =
             ctrl_quantize_i16(w + RLARM_F_MU(j), RLARM_FUNCS, L->size, mu_i16[j]);
     }
+    tf.dt = ti.dt = 0.02f;
+    tf.crc32 = ctrl_tables_crc32(&tf);
+    ti.crc32 = ctrl_tables_crc32(&ti);
 }
 
 static void setup(void)
@@ -272,6 +275,48 @@ START_TEST(init_checks)
 }
 END_TEST
 
+/* The CRC-32 of the core against zlib's check value and a value computed
+ * independently (Python: zlib.crc32(struct.pack("<4f", 1, -2, 0.5, 0))). */
+START_TEST(crc32_values)
+{
+    const float v[4] = {1.0f, -2.0f, 0.5f, 0.0f};
+    ck_assert_uint_eq(ctrl_crc32(0, "123456789", 9), 0xCBF43926u);
+    ck_assert_uint_eq(ctrl_crc32(ctrl_crc32(0, "1234", 4), "56789", 5), 0xCBF43926u);
+    ck_assert_uint_eq(ctrl_crc32(0, v, sizeof v), 0xd477b0b2u);
+}
+END_TEST
+
+/* Corrupted flash is refused at boot: one flipped bit anywhere in an array (or
+ * an int16 scale) gives CTRL_E_CRC; the intact tables are accepted. */
+START_TEST(corrupt_array_refused)
+{
+    ctrl_instance_t c;
+    fill(_i ? &hashed.layout : &direct.layout, 3.0f);
+    const uint32_t n = tf.size;
+    const uint32_t cells[3] = {0u, n / 2u, n - 1u};
+    for (int k = 0; k < 3; k++) {
+        uint32_t u;
+        memcpy(&u, &mu_f32[k % 2][cells[k]], 4);
+        u ^= 1u << (7 * k + 3);
+        memcpy(&mu_f32[k % 2][cells[k]], &u, 4);
+        ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_E_CRC);
+        u ^= 1u << (7 * k + 3);
+        memcpy(&mu_f32[k % 2][cells[k]], &u, 4);
+        ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
+        mu_i16[k % 2][cells[k]] ^= (int16_t)(1 << k);
+        ck_assert_int_eq(ctrl_init(&c, &ti, &lim), CTRL_E_CRC);
+        mu_i16[k % 2][cells[k]] ^= (int16_t)(1 << k);
+        ck_assert_int_eq(ctrl_init(&c, &ti, &lim), CTRL_OK);
+    }
+    ctrl_tables_t t = ti;
+    t.scale[RLARM_F_MU(1)] *= 2.0f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_CRC);
+    t = tf;
+    t.crc32 ^= 0x80000000u;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_CRC);
+}
+END_TEST
+
 Suite *ctrl_suite(void);
 
 Suite *ctrl_suite(void)
@@ -291,6 +336,8 @@ Suite *ctrl_suite(void)
     tcase_add_loop_test(limits, extremes_and_saturation, 0, 2);
     tcase_add_test(limits, nan_table);
     tcase_add_test(limits, init_checks);
+    tcase_add_test(limits, crc32_values);
+    tcase_add_loop_test(limits, corrupt_array_refused, 0, 2);
     suite_add_tcase(s, limits);
     return s;
 }

@@ -50,6 +50,9 @@ static void make_tables(const cmac_layout_t *L, float a, ctrl_tables_t *tf, ctrl
         ti->i16[RLARM_F_MU(j)] = mu_i16[j];
         ti->scale[RLARM_F_MU(j)] = ctrl_quantize_i16(mu_f32[j], 1, L->size, mu_i16[j]);
     }
+    tf->dt = ti->dt = 0.02f;
+    tf->crc32 = ctrl_tables_crc32(tf);
+    ti->crc32 = ctrl_tables_crc32(ti);
 }
 
 /* The special values of input i: the IEEE specials, then the box edges and one
@@ -257,7 +260,9 @@ START_TEST(random_extreme_inputs)
 END_TEST
 
 /* Corrupted float tables: NaN, +inf, -inf and FLT_MAX cells (whose sums overflow)
- * scattered through them; every step that reads one must fault TABLE. */
+ * scattered through them. ctrl_init refuses them (CRC); with the CRC made to
+ * match (bad values exported, or flash corrupted after boot: the run-time check
+ * is the second line), every step that reads one must fault TABLE. */
 START_TEST(corrupted_tables)
 {
     scenario_t scn;
@@ -273,6 +278,8 @@ START_TEST(corrupted_tables)
     for (uint32_t c = 0; c < p.layout.size; c += 3)
         mu_f32[c % 2][c] = poison[(c / 3) % 4];
     static ctrl_instance_t c;
+    ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_E_CRC);
+    tf.crc32 = ctrl_tables_crc32(&tf);
     ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
     tally_t n;
     memset(&n, 0, sizeof n);

@@ -34,7 +34,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from rlarm_tables import FUNC_NAMES, Tables, TablesError  # noqa: E402
 
 TOOL_VERSION = "1.0"
-CTRL_TABLES_VERSION = 1
+CTRL_TABLES_VERSION = 2
 I16_MAX = 32767
 FUNC_SETS = {"mu": ("mu1", "mu2"), "mu,v": ("V", "mu1", "mu2"), "all": FUNC_NAMES}
 C_FUNC = {"V": "RLARM_F_V", "mu1": "RLARM_F_MU(0)", "mu2": "RLARM_F_MU(1)",
@@ -70,6 +70,25 @@ def layout_id(t):
     b += np.asarray(t.lo, "<f4").tobytes() + np.asarray(t.width, "<f4").tobytes()
     b += np.asarray(t.q, "<u4").tobytes()
     return zlib.crc32(b) & 0xFFFFFFFF
+
+
+def dt_us(dt):
+    """The control period in whole microseconds (a timer's reload); dt must be one."""
+    us = int(round(float(dt) * 1e6))
+    if us < 1 or us > 10 ** 9:
+        raise ValueError("dt %g s: the period must be 1 us .. 1000 s" % dt)
+    return us
+
+
+def arrays_crc32(arrays):
+    """CRC-32 of the exported arrays, by function index (FUNC_NAMES order), as
+    ctrl_tables_crc32: float32 arrays as little-endian bytes; int16 ones preceded
+    by their float32 scale."""
+    crc = 0
+    for name in FUNC_NAMES:
+        if name in arrays:
+            crc = zlib.crc32(arrays[name], crc)
+    return crc & 0xFFFFFFFF
 
 
 def array_lines(values, fmt, per_line):
@@ -142,6 +161,8 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     w('#define RLARM_TABLES_PRESET "%s"' % re.sub(r"[^A-Za-z0-9_.-]", "?", t.preset))
     w("#define RLARM_TABLES_TORQUE_MAX %s /* Nm, as trained */" % c_float(t.torque_max))
     w("#define RLARM_TABLES_DT %s /* s */" % c_float(t.dt))
+    w("#define RLARM_TABLES_DT_US %du /* the control period in whole microseconds, for timers */"
+      % dt_us(t.dt))
     w("")
     w("/* The firmware must have been configured for this layout. */")
     w("RLARM_STATIC_ASSERT(RLARM_TABLES_JOINTS == RLARM_JOINTS, tables_joints_match_config);")
@@ -160,6 +181,7 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     ptr_f32 = {}
     ptr_i16 = {}
     scales = {}
+    arrays = {}
     fidx = {n: i for i, n in enumerate(FUNC_NAMES)}
     for name in funcs:
         col = t.w[:, fidx[name]]
@@ -168,6 +190,7 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
             w("static const float %s[RLARM_TABLES_SIZE] = {" % cname)
             L.extend(array_lines(col, c_float, 6))
             ptr_f32[name] = cname
+            arrays[name] = np.asarray(col, "<f4").tobytes()
         else:
             q, scale = quantize(col)
             scales[name] = scale
@@ -175,10 +198,14 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
             w("static const int16_t %s[RLARM_TABLES_SIZE] = {" % cname)
             L.extend(array_lines(q.tolist(), lambda v: "%d" % v, 12))
             ptr_i16[name] = cname
+            arrays[name] = struct.pack("<f", np.float32(scale)) + q.astype("<i2").tobytes()
         w("};")
         w("RLARM_STATIC_ASSERT(sizeof %s / sizeof %s[0] == RLARM_TABLES_SIZE, %s_length);"
           % (cname, cname, cname))
         w("")
+    w("/* CRC-32 of the arrays as ctrl_tables_crc32 computes it: ctrl_init refuses other bytes. */")
+    w("#define RLARM_TABLES_ARRAYS_CRC32 0x%08xu" % arrays_crc32(arrays))
+    w("")
     w("static const ctrl_tables_t rlarm_tables = {")
     w("    .version = CTRL_TABLES_VERSION,")
     w("    .lo = RLARM_TABLES_LO,")
@@ -190,6 +217,8 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     w("    .f32 = {%s}," % ", ".join(ptr_f32.get(n, "NULL") for n in FUNC_NAMES))
     w("    .i16 = {%s}," % ", ".join(ptr_i16.get(n, "NULL") for n in FUNC_NAMES))
     w("    .scale = {%s}," % ", ".join(c_float(scales[n]) if n in scales else "0.0f" for n in FUNC_NAMES))
+    w("    .dt = RLARM_TABLES_DT,")
+    w("    .crc32 = RLARM_TABLES_ARRAYS_CRC32,")
     w("};")
     w("")
     w("#endif /* %s */" % guard)

@@ -354,6 +354,8 @@ int cmd_pil(int argc, char **argv)
             tab.f32[f] = f32_tab[j];
         }
     }
+    tab.dt = meta.dt;
+    tab.crc32 = ctrl_tables_crc32(&tab);
     static pil_ctx_t ctx;
     ctrl_limits_t lim;
     ctrl_limits_default(&lim);

@@ -1,6 +1,8 @@
 /* tables.c - the tables/checkpoint file (format in tables.h). */
 #include "tables.h"
 
+#include "rlarm_ctrl.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -9,24 +11,11 @@
 #include <string.h>
 #include <unistd.h>
 
+/* The one CRC-32 of rlarm: the freestanding controller's (it checks the arrays
+ * compiled into the firmware with the same function). */
 uint32_t tbl_crc32(uint32_t crc, const void *data, size_t n)
 {
-    static uint32_t table[256];
-    static int ready;
-    if (!ready) {
-        for (uint32_t i = 0; i < 256; i++) {
-            uint32_t c = i;
-            for (int k = 0; k < 8; k++)
-                c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-            table[i] = c;
-        }
-        ready = 1;
-    }
-    const unsigned char *p = data;
-    crc = ~crc;
-    for (size_t i = 0; i < n; i++)
-        crc = table[(crc ^ p[i]) & 0xffu] ^ (crc >> 8);
-    return ~crc;
+    return ctrl_crc32(crc, data, n);
 }
 
 /* ---- little-endian byte buffer ------------------------------------------ */

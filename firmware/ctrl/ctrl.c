@@ -31,6 +31,38 @@ void ctrl_limits_default(ctrl_limits_t *lim)
     lim->torque_max = RLARM_CTRL_TORQUE_MAX;
 }
 
+uint32_t ctrl_crc32(uint32_t crc, const void *data, size_t n)
+{
+    /* Four bits at a time: a 64-byte table instead of zlib's 1 KB, two lookups
+     * per byte; the check runs once, at boot. */
+    static const uint32_t nib[16] = {
+        0x00000000u, 0x1db71064u, 0x3b6e20c8u, 0x26d930acu, 0x76dc4190u, 0x6b6b51f4u,
+        0x4db26158u, 0x5005713cu, 0xedb88320u, 0xf00f9344u, 0xd6d6a3e8u, 0xcb61b38cu,
+        0x9b64c2b0u, 0x86d3d2d4u, 0xa00ae278u, 0xbdbdf21cu};
+    const unsigned char *p = data;
+    crc = ~crc;
+    for (size_t i = 0; i < n; i++) {
+        crc ^= p[i];
+        crc = nib[crc & 0xFu] ^ (crc >> 4);
+        crc = nib[crc & 0xFu] ^ (crc >> 4);
+    }
+    return ~crc;
+}
+
+uint32_t ctrl_tables_crc32(const ctrl_tables_t *tab)
+{
+    uint32_t crc = 0;
+    for (int f = 0; f < RLARM_FUNCS; f++) {
+        if (tab->format == CTRL_FMT_F32 && tab->f32[f] != NULL) {
+            crc = ctrl_crc32(crc, tab->f32[f], (size_t)tab->size * sizeof(float));
+        } else if (tab->format == CTRL_FMT_I16 && tab->i16[f] != NULL) {
+            crc = ctrl_crc32(crc, &tab->scale[f], sizeof(float));
+            crc = ctrl_crc32(crc, tab->i16[f], (size_t)tab->size * sizeof(int16_t));
+        }
+    }
+    return crc;
+}
+
 static int tables_ok(const ctrl_tables_t *tab, uint32_t need_all)
 {
     if (tab->version != CTRL_TABLES_VERSION)
@@ -60,6 +92,8 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         return CTRL_E_HASHED;
     if (!tables_ok(tab, 0))
         return CTRL_E_FORMAT;
+    if (ctrl_tables_crc32(tab) != tab->crc32)
+        return CTRL_E_CRC;
     for (int j = 0; j < RLARM_JOINTS; j++)
         if (!finite_f(lim->th_min[j]) || !finite_f(lim->th_max[j]) ||
             !(lim->th_min[j] <= lim->th_max[j]))
