@@ -221,7 +221,7 @@ START_TEST(ctrl_learn_equals_trainer)
     s.max_steps = 8;
     ck_assert_int_eq(trainer_init(&t, &s, &direct, w, 21u, 1), AGENT_OK);
     t.step = recording_step;
-    ctab_build(&start_tab, &direct.layout, w, CTRL_FMT_F32, CTAB_ALL);
+    ctab_build(&start_tab, &direct.layout, w, (float)s.dt, CTRL_FMT_F32, CTAB_ALL);
     ctrl_limits_t lim;
     ctrl_limits_default(&lim);
     ck_assert_int_eq(ctrl_init(&c, &start_tab.tab, &lim), CTRL_OK);

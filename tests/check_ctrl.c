@@ -23,8 +23,8 @@ static void fill(const cmac_layout_t *L, float a)
 {
     for (uint32_t i = 0; i < L->size * RLARM_FUNCS; i++)
         w[i] = a * (2.0f * prng_uniform(&g) - 1.0f);
-    ctab_build(&tab_f, L, w, CTRL_FMT_F32, CTAB_MU);
-    ctab_build(&tab_i, L, w, CTRL_FMT_I16, CTAB_MU);
+    ctab_build(&tab_f, L, w, 0.02f, CTRL_FMT_F32, CTAB_MU);
+    ctab_build(&tab_i, L, w, 0.02f, CTRL_FMT_I16, CTAB_MU);
 }
 
 static void setup(void)
@@ -254,6 +254,48 @@ START_TEST(init_checks)
 }
 END_TEST
 
+/* The CRC-32 of the core against zlib's check value and a value computed
+ * independently (Python: zlib.crc32(struct.pack("<4f", 1, -2, 0.5, 0))). */
+START_TEST(crc32_values)
+{
+    const float v[4] = {1.0f, -2.0f, 0.5f, 0.0f};
+    ck_assert_uint_eq(ctrl_crc32(0, "123456789", 9), 0xCBF43926u);
+    ck_assert_uint_eq(ctrl_crc32(ctrl_crc32(0, "1234", 4), "56789", 5), 0xCBF43926u);
+    ck_assert_uint_eq(ctrl_crc32(0, v, sizeof v), 0xd477b0b2u);
+}
+END_TEST
+
+/* Corrupted flash is refused at boot: one flipped bit anywhere in an array (or
+ * an int16 scale) gives CTRL_E_CRC; the intact tables are accepted. */
+START_TEST(corrupt_array_refused)
+{
+    ctrl_instance_t c;
+    fill(_i ? &hashed.layout : &direct.layout, 3.0f);
+    const uint32_t n = tab_f.tab.size;
+    const uint32_t cells[3] = {0u, n / 2u, n - 1u};
+    for (int k = 0; k < 3; k++) {
+        uint32_t u;
+        memcpy(&u, &tab_f.f32[RLARM_F_MU(k % 2)][cells[k]], 4);
+        u ^= 1u << (7 * k + 3);
+        memcpy(&tab_f.f32[RLARM_F_MU(k % 2)][cells[k]], &u, 4);
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_E_CRC);
+        u ^= 1u << (7 * k + 3);
+        memcpy(&tab_f.f32[RLARM_F_MU(k % 2)][cells[k]], &u, 4);
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
+        tab_i.i16[RLARM_F_MU(k % 2)][cells[k]] ^= (int16_t)(1 << k);
+        ck_assert_int_eq(ctrl_init(&c, &tab_i.tab, &lim), CTRL_E_CRC);
+        tab_i.i16[RLARM_F_MU(k % 2)][cells[k]] ^= (int16_t)(1 << k);
+        ck_assert_int_eq(ctrl_init(&c, &tab_i.tab, &lim), CTRL_OK);
+    }
+    ctrl_tables_t t = tab_i.tab;
+    t.scale[RLARM_F_MU(1)] *= 2.0f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_CRC);
+    t = tab_f.tab;
+    t.crc32 ^= 0x80000000u;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_CRC);
+}
+END_TEST
+
 Suite *ctrl_suite(void);
 
 Suite *ctrl_suite(void)
@@ -273,6 +315,8 @@ Suite *ctrl_suite(void)
     tcase_add_loop_test(limits, extremes_and_saturation, 0, 2);
     tcase_add_test(limits, nan_table);
     tcase_add_test(limits, init_checks);
+    tcase_add_test(limits, crc32_values);
+    tcase_add_loop_test(limits, corrupt_array_refused, 0, 2);
     suite_add_tcase(s, limits);
     return s;
 }

@@ -17,7 +17,7 @@
 #include <unistd.h>
 
 #include "app/cli.h"
-#include "io/crc32.h"
+#include "rlarm_ctrl.h"
 #include "io/scenario_file.h"
 #include "io/tables.h"
 #include "learn/train.h"
@@ -125,7 +125,7 @@ static void put_u32(unsigned char *p, uint32_t v)
 
 static void fix_crc(unsigned char *p, size_t n)
 {
-    put_u32(p + n - 4, crc32_ieee(0, p, n - 4));
+    put_u32(p + n - 4, ctrl_crc32(0, p, n - 4));
 }
 
 /* tbl_parse must refuse p[0..n): -1, a one-line message, the outputs untouched. */

@@ -6,7 +6,7 @@
 #include <unistd.h>
 
 #include "app/cli.h"
-#include "io/crc32.h"
+#include "rlarm_ctrl.h"
 #include "io/scenario_file.h"
 #include "io/tables.h"
 #include "learn/train.h"
@@ -210,7 +210,7 @@ END_TEST
 
 START_TEST(crc32_check_value)
 {
-    ck_assert_uint_eq(crc32_ieee(0, "123456789", 9), 0xCBF43926u);
+    ck_assert_uint_eq(ctrl_crc32(0, "123456789", 9), 0xCBF43926u);
 }
 END_TEST
 

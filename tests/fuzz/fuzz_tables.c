@@ -20,7 +20,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "io/crc32.h"
+#include "rlarm_ctrl.h"
 #include "io/tables.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
@@ -62,7 +62,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     check(p != NULL, "malloc");
     memcpy(p, data + 1, n);
     if ((mode & 1u) && n >= 4) {
-        const uint32_t crc = crc32_ieee(0, p, n - 4);
+        const uint32_t crc = ctrl_crc32(0, p, n - 4);
         for (int i = 0; i < 4; i++)
             p[n - 4 + (size_t)i] = (unsigned char)(crc >> (8 * i));
     }

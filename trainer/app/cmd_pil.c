@@ -165,7 +165,7 @@ int cmd_pil(int argc, char **argv)
     /* The descriptor, as the exporter writes it into the header. */
     static ctab_t ct;
     const uint32_t size = meta.layout.size;
-    ctab_build(&ct, &meta.layout, weights, !strcmp(format, "i16") ? CTRL_FMT_I16 : CTRL_FMT_F32,
+    ctab_build(&ct, &meta.layout, weights, meta.dt, !strcmp(format, "i16") ? CTRL_FMT_I16 : CTRL_FMT_F32,
                CTAB_MU);
     const ctrl_tables_t *tab = &ct.tab;
     static pil_ctx_t ctx;

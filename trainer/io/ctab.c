@@ -3,7 +3,8 @@
 
 #include <string.h>
 
-void ctab_build(ctab_t *t, const cmac_layout_t *L, const float *w, uint32_t format, uint32_t funcs)
+void ctab_build(ctab_t *t, const cmac_layout_t *L, const float *w, float dt, uint32_t format,
+                uint32_t funcs)
 {
     ctrl_tables_t *tab = &t->tab;
     memset(tab, 0, sizeof *tab);
@@ -14,6 +15,7 @@ void ctab_build(ctab_t *t, const cmac_layout_t *L, const float *w, uint32_t form
     tab->size = L->size;
     tab->hashed = L->hashed;
     tab->format = format;
+    tab->dt = dt;
     for (uint32_t f = 0; f < RLARM_FUNCS; f++) {
         if (!(funcs & (1u << f)))
             continue;
@@ -26,4 +28,5 @@ void ctab_build(ctab_t *t, const cmac_layout_t *L, const float *w, uint32_t form
             tab->f32[f] = t->f32[f];
         }
     }
+    tab->crc32 = ctrl_tables_crc32(tab);
 }

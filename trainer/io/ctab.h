@@ -25,8 +25,10 @@ typedef struct {
 } ctab_t;
 
 /* Fill t with the descriptor of layout L's weights w (L->size cells of RLARM_FUNCS
- * floats, cell-major) in format CTRL_FMT_F32 or CTRL_FMT_I16, holding the functions
- * whose bit (1 << f) is in funcs; the others are NULL. The weights must be finite. */
-void ctab_build(ctab_t *t, const cmac_layout_t *L, const float *w, uint32_t format, uint32_t funcs);
+ * floats, cell-major), trained at control interval dt (s), in format CTRL_FMT_F32
+ * or CTRL_FMT_I16, holding the functions whose bit (1 << f) is in funcs (the others
+ * NULL), and its crc32 as ctrl_init checks it. The weights must be finite. */
+void ctab_build(ctab_t *t, const cmac_layout_t *L, const float *w, float dt, uint32_t format,
+                uint32_t funcs);
 
 #endif /* RLARM_CTAB_H */

@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "io/clock.h"
-#include "io/crc32.h"
+#include "rlarm_ctrl.h"
 
 uint32_t pil_f2u(float f)
 {
@@ -205,7 +205,7 @@ uint32_t pil_layout_id(const cmac_layout_t *L)
             for (int k = 0; k < 4; k++)
                 p[k] = (unsigned char)(u >> (8 * k));
         }
-    return crc32_ieee(0, b, sizeof b);
+    return ctrl_crc32(0, b, sizeof b);
 }
 
 int pil_file_crc(const char *path, uint32_t *crc)

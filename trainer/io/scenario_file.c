@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "io/crc32.h"
+#include "rlarm_ctrl.h"
 #include "sim/scenario_check.h"
 
 #define SCN_LINE_MAX 512
@@ -269,5 +269,5 @@ unsigned long scn_hash(const scenario_t *s)
     }
     if (n > cap - 1)
         n = cap - 1; /* cannot happen: 2 KB holds 46 lines of at most 36 characters */
-    return (unsigned long)crc32_ieee(0, buf, n); /* CRC-32 of crc32.h */
+    return (unsigned long)ctrl_crc32(0, buf, n); /* the one CRC-32, ctrl_crc32 */
 }

@@ -1,6 +1,8 @@
 /* tables.c - the tables/checkpoint file (format in tables.h). */
 #include "io/tables.h"
 
+#include "rlarm_ctrl.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -9,7 +11,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "io/crc32.h"
 #include "io/scenario_file.h"
 
 /* ---- little-endian byte buffer ------------------------------------------ */
@@ -178,7 +179,7 @@ int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err
     put_header(&b, meta);
     for (size_t i = 0; i < nw; i++)
         put_f32(&b, w[i]);
-    put_u32(&b, crc32_ieee(0, b.p, b.n));
+    put_u32(&b, ctrl_crc32(0, b.p, b.n));
 
     /* Atomic replace: a crash leaves either the old file or the new one. */
     char tmp[4096];
@@ -327,7 +328,7 @@ int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, 
                  header_bytes() + 4);
         return fail(err, errlen, name, msg);
     }
-    if (crc32_ieee(0, b.p, b.cap - 4) !=
+    if (ctrl_crc32(0, b.p, b.cap - 4) !=
         ((uint32_t)b.p[b.cap - 4] | (uint32_t)b.p[b.cap - 3] << 8 |
          (uint32_t)b.p[b.cap - 2] << 16 | (uint32_t)b.p[b.cap - 1] << 24)) {
         if (memcmp(b.p, TBL_MAGIC, 8) != 0)

@@ -67,7 +67,7 @@ rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train
 /* Who learns in an episode: called at each state x with the reward r of the
  * transition that led there and how it ended (AGENT_GO, AGENT_TERMINAL or
  * AGENT_TIMEOUT, as agent_step); with AGENT_GO it writes the torques to apply (the
- * arm saturates them). Returns 0, or non-zero to abort (a failed link). */
+ * arm saturates them). Returns 0, or non-zero to stop the episode (a failed link). */
 typedef int (*trainer_learn_fn)(void *ctx, const float *x, float r, int end, float *tau);
 
 /* The trial loop of Section 8.2 for any learner: from `start`, the arm moved by
