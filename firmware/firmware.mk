@@ -48,7 +48,7 @@ FW_EXPORT_i16   := --format i16 --functions $(EXPORT_FUNCS)
 FW_EXPORT_learn := --format f32 --functions all
 FW_DEFS_learn   := -DRLARM_CTRL_LEARN=1
 
-.PHONY: export firmware firmware-learn firmware-riscv pil bench-fw check-fw check-xtarget tablesize \
+.PHONY: export firmware firmware-learn firmware-riscv pil bench-fw check-fw check-fw-learn check-xtarget tablesize \
         deps-firmware deps-pil
 deps-firmware:
 	@$(DEPS) firmware
@@ -178,6 +178,18 @@ CHECK_EXTRA += check-fw
 check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin | deps-firmware deps-pil
 	$(PYTHON) tools/fw_check.py --build $(FW) --rlarm ./$(BUILD)/rlarm --qemu $(QEMU_ARM) \
 	    --make "$(MAKE)" $(CK)/direct/tables.bin $(CK)/hashed/tables.bin
+
+# ---- on-line learning in the loop ------------------------------------------------------
+# The learn image of the hashed check tables under qemu, learning on-line over 30
+# trials (about 900 steps) while the host simulates the arm: every torque and the
+# final weights (CRC-32) must equal the host's ctrl_learn_step (`rlarm pil --learn`).
+CK_LEARN := $(CK)/hashed/fw-learn
+CHECK_EXTRA += check-fw-learn
+check-fw-learn: $(BUILD)/rlarm $(CK)/hashed/tables.bin | deps-firmware deps-pil
+	@$(MAKE) --no-print-directory firmware-learn EXPORT_TABLES=$(CK)/hashed/tables.bin \
+	    FW=$(CK_LEARN) > $(CK_LEARN).log 2>&1 || { cat $(CK_LEARN).log; exit 1; }
+	./$(BUILD)/rlarm pil --tables $(CK)/hashed/tables.bin --learn 30 \
+	    --firmware $(CK_LEARN)/learn/rlarm_fw.elf --qemu $(QEMU_ARM)
 
 # ---- cross-target determinism ------------------------------------------------------
 # The same probe of the core's arithmetic (PCG32, Gaussian, logarithm, CMAC tiles,

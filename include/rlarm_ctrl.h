@@ -188,6 +188,10 @@ uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RL
 float ctrl_quantize_i16(const float *w, uint32_t stride, uint32_t n, int16_t *q);
 
 #if RLARM_CTRL_LEARN
+/* The seed of the exploration noise of the processor-in-the-loop learn images
+ * (firmware/port/.../pil_main.c) and of their host reference (`rlarm pil --learn`). */
+#define CTRL_LEARN_SEED 1u
+
 /* Start on-line learning: copy every function of the tables (all RLARM_FUNCS must
  * be present; int16 ones are dequantized) into w (tab->size * RLARM_FUNCS floats,
  * caller-owned RAM) and attach the core agent with params p and the noise seeded

@@ -15,9 +15,11 @@
 #include <string.h>
 
 #include "app/cli.h"
+#include "app/pil_learn.h"
 #include "io/clock.h"
 #include "io/ctab.h"
 #include "io/pil_link.h"
+#include "io/scenario_file.h"
 #include "io/tables.h"
 #include "learn/eval.h"
 #include "learn/train.h"
@@ -28,13 +30,16 @@
 static void usage(void)
 {
     puts("usage: rlarm pil [--tables FILE] [--format f32|i16] [--firmware ELF] [--qemu PATH]\n"
-         "                 [--csv] [--scenario FILE]\n"
+         "                 [--csv] [--scenario FILE] [--learn N [--adapt FILE]]\n"
          "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with FILE's tables\n"
          "(default runs/last/tables.bin) in float32 or int16 from the fixed start set, on\n"
          "the host. With --firmware, also runs ELF under qemu-system-arm -M mps2-an386 in\n"
          "closed loop and requires the same outcome, steps and torque bits at every start.\n"
          "--csv prints one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts\n"
-         "(flash_bytes: the mu1 and mu2 tables).");
+         "(flash_bytes: the mu1 and mu2 tables).\n"
+         "--learn N: instead, N trials of on-line learning (ctrl_learn_step) from the tables,\n"
+         "on the host and, with --firmware (a learn image), under qemu, torques and weights\n"
+         "compared; --adapt FILE: the scenario the arm learns on (default: the tables').");
 }
 
 static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
@@ -127,8 +132,9 @@ static void count(const eval_result_t *r, int n, counts_t *c)
 int cmd_pil(int argc, char **argv)
 {
     const char *tables = "runs/last/tables.bin", *format = "f32", *elf = NULL;
-    const char *qemu = "qemu-system-arm", *scn_path = NULL;
+    const char *qemu = "qemu-system-arm", *scn_path = NULL, *adapt = NULL;
     int csv = 0;
+    long learn = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = NULL;
         if (!strcmp(a, "--help")) {
@@ -150,6 +156,11 @@ int cmd_pil(int argc, char **argv)
             qemu = v;
         } else if (!strcmp(a, "--scenario")) {
             scn_path = v;
+        } else if (!strcmp(a, "--learn")) {
+            if (cli_long(CMD, "--learn", v, 1, 1000000, &learn))
+                return EXIT_BADARG;
+        } else if (!strcmp(a, "--adapt")) {
+            adapt = v;
         } else {
             return cli_error(CMD, "unknown option '%s' (see --help)", a);
         }
@@ -161,6 +172,16 @@ int cmd_pil(int argc, char **argv)
     if (tbl_open(tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0], err,
                  sizeof err) != 0)
         return cli_error(CMD, "%s", err);
+    if (learn) {
+        static scenario_t arm;
+        arm = scn;
+        if (adapt && scn_load(&arm, adapt, err, sizeof err) != 0)
+            return cli_error(CMD, "%s", err);
+        const pil_learn_t o = {CMD, tables, &meta, weights, &arm, (int)learn, 100, 1ul, elf, qemu};
+        return pil_learn(&o);
+    }
+    if (adapt)
+        return cli_error(CMD, "--adapt needs --learn");
 
     /* The descriptor, as the exporter writes it into the header. */
     static ctab_t ct;

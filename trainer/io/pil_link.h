@@ -7,6 +7,9 @@
  *   host "R"                 -> "OK"             a new trial (ctrl_reset)
  *   host "S x0 x1 x2 x3"     -> "T tau0 tau1 flags"   one control step: the hex of
  *                                                the float bits in and out
+ *   host "L x0 x1 x2 x3 r e" -> "T tau0 tau1 flags"   one on-line learning step
+ *                                                (learn images; e = AGENT_GO/TERMINAL/TIMEOUT)
+ *   host "W"                 -> "W crc"          ctrl_crc32 of the RAM weight table
  *   host "Q"                                     quit (qemu exits 0)
  */
 #ifndef RLARM_PIL_LINK_H
@@ -47,6 +50,16 @@ int pil_link_reset(pil_link_t *l);
  * the answer is not a "T" line. */
 int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], char *line,
                   size_t cap);
+
+/* One on-line learning step (ctrl_learn_step on a learn image): x, the reward r
+ * and the trial's end code (AGENT_*); returns as pil_link_step. */
+int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end, uint32_t tf[3],
+                   char *line, size_t cap);
+
+/* "W" -> "W crc": ctrl_crc32 over the learn image's RAM weight table (its bytes, as
+ * the host's little-endian floats). 0, -1 when no answer came, -2 when the line
+ * (left in line) is not a "W" line. */
+int pil_link_weights(pil_link_t *l, uint32_t *crc, char *line, size_t cap);
 
 /* Send "Q", close the pipes, wait for qemu (killed after 2 s). 1 when qemu exited
  * with status 0, else 0. */

@@ -59,7 +59,7 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
     for (int m = 0; m < 2; m++)
         n = add_start(s, map, motions[m].name, motions[m].th, out, n, max);
     prng_t g;
-    prng_seed(&g, seed, 77u);
+    prng_seed(&g, seed, EVAL_PRNG_STREAM);
     for (int r = 0; r < n_random && n < max; r++) {
         arm_state_t st;
         trainer_random_start(s, &g, &st);

@@ -17,6 +17,8 @@
 
 #define EVAL_GRID 20
 #define EVAL_MAX_STARTS 4096
+/* The generator stream of random starts outside training (eval_starts, pil --learn). */
+#define EVAL_PRNG_STREAM 77u
 
 /* One start state, at rest. */
 typedef struct {

@@ -9,6 +9,7 @@
  *   "S x0 x1 x2 x3" -> ctrl_step(x)           <- "T tau0 tau1 flags"
  *   "L x0 x1 x2 x3 r e" -> ctrl_learn_step (learn builds only; e = AGENT_GO 0,
  *                      AGENT_TERMINAL 1, AGENT_TIMEOUT 2)        <- "T tau0 tau1 flags"
+ *   "W"             -> (learn builds) ctrl_crc32 of the RAM weight table <- "W crc"
  *   "R"             -> ctrl_reset             <- "OK"
  *   "B n"           -> n steps over built-in states, for instruction counting
  *                      (bench_begin / bench_end bracket them)   <- "BENCH n faults"
@@ -155,7 +156,7 @@ int main(void)
         learner_params_t p;
         learner_default_params(&p);
         p.mu_max = lim.torque_max;
-        if (ctrl_learn_init(&ctrl, &p, ram_w, 1u) != CTRL_OK) {
+        if (ctrl_learn_init(&ctrl, &p, ram_w, CTRL_LEARN_SEED) != CTRL_OK) {
             uart_puts("FAIL ctrl_learn_init\n");
             return 1;
         }
@@ -186,6 +187,11 @@ int main(void)
             const uint32_t flags =
                 ctrl_learn_step(&ctrl, x, u2f(v[RLARM_INPUTS]), (int)(v[RLARM_INPUTS + 1] & 3u), tau);
             reply_tau(tau, flags);
+        } else if (line[0] == 'W' && n == 0) {
+            uart_putc('W');
+            uart_putc(' ');
+            put_hex(ctrl_crc32(0, ram_w, sizeof ram_w));
+            uart_putc('\n');
 #endif
         } else if (line[0] == 'R' && n == 0) {
             ctrl_reset(&ctrl);
