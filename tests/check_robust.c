@@ -8,6 +8,8 @@
  * Reliability figures come from these lines.
  */
 #include <check.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -20,6 +22,7 @@
 #include "io/crc32.h"
 #include "io/scenario_file.h"
 #include "io/tables.h"
+#include "sim/scenario.h"
 #include "learn/train.h"
 
 #define CAP ((size_t)RLARM_CMAC_CAPACITY * RLARM_FUNCS)
@@ -715,6 +718,175 @@ START_TEST(bad_scenario_writes_nothing)
 }
 END_TEST
 
+/* ---- the option tables and their one parser (app/cli.h) -------------------------- */
+
+/* A table with every kind, for the parser alone. */
+typedef struct {
+    int flag, choice;
+    long n;
+    uint32_t u;
+    double x, v[2];
+    const char *name, *dep;
+} parse_opts_t;
+
+static const char *const parse_choices[] = {"red", "green", NULL};
+#define PO(f) offsetof(parse_opts_t, f)
+static const cli_opt_t parse_table[] = {
+    {"--flag", CLI_FLAG, NULL, PO(flag), 0, 0, 0, NULL, NULL, 0, "a flag"},
+    {"--n", CLI_INT, "N", PO(n), -5, 5, 0, NULL, NULL, 1, "an int"},
+    {"--u", CLI_UINT, "N", PO(u), 1, 4000000000.0, 0, NULL, NULL, 0, "a uint"},
+    {"--x", CLI_DOUBLE, "X", PO(x), 0.5, 1.5, 0, NULL, NULL, 0, "a real"},
+    {"--v", CLI_DOUBLES, "A,B", PO(v), -1, 1, 2, NULL, NULL, 0, "two reals"},
+    {"--name", CLI_STRING, "S", PO(name), 0, 4, 0, NULL, NULL, 0, "a name"},
+    {"--choice", CLI_ENUM, NULL, PO(choice), 0, 0, 0, parse_choices, NULL, 0, "an enum"},
+    {"--dep", CLI_STRING, "S", PO(dep), 0, 10, 0, NULL, "--name", 0, "needs --name"},
+};
+#undef PO
+static const cli_cmd_t parse_cmd = {"ptest", "a test table", "About.", parse_table,
+                                    sizeof parse_table / sizeof parse_table[0], NULL};
+
+/* cli_parse of args (NULL-terminated, argv[0] included) through run_cmd: its stderr
+ * into msg. */
+static parse_opts_t *parse_out;
+static unsigned long *parse_given;
+static int parse_run(int argc, char **argv)
+{
+    memset(parse_out, 0, sizeof *parse_out);
+    return cli_parse(&parse_cmd, argc, argv, parse_out, parse_given);
+}
+
+static int parse_args(const char *const *args, parse_opts_t *o, unsigned long *given, char *msg,
+                      size_t cap)
+{
+    parse_out = o;
+    parse_given = given;
+    return run_cmd(parse_run, args, msg, cap);
+}
+
+START_TEST(parser_every_kind)
+{
+    parse_opts_t o;
+    unsigned long given = 0;
+    char msg[512];
+    const char *ok[] = {"ptest", "--flag", "--n", "-5", "--u", "4000000000", "--x", "1.5",
+                        "--v", "-1,0.25", "--name", "ab", "--choice", "green", "--dep", "z",
+                        NULL};
+    ck_assert_int_eq(parse_args(ok, &o, &given, msg, sizeof msg), 0);
+    ck_assert_str_eq(msg, "");
+    ck_assert_int_eq(o.flag, 1);
+    ck_assert_int_eq(o.n, -5);
+    ck_assert_uint_eq(o.u, 4000000000u);
+    ck_assert(o.x == 1.5 && o.v[0] == -1.0 && o.v[1] == 0.25);
+    ck_assert_str_eq(o.name, "ab");
+    ck_assert_int_eq(o.choice, 1);
+    ck_assert_uint_eq(given, 0xffu);
+    ck_assert(cli_given(&parse_cmd, given, "--x") && !cli_given(&parse_cmd, 1u, "--x"));
+    /* each refusal: CLI_BAD, one line naming the option and what is allowed */
+    static const struct {
+        const char *a[6];
+        const char *want;
+    } bad[] = {
+        {{"ptest", "--n", "6", NULL}, "--n: '6' is not an integer in [-5, 5]"},
+        {{"ptest", "--n", "1", "--u", "0", NULL}, "--u: '0' is not an integer in [1, 4000000000]"},
+        {{"ptest", "--n", "1", "--u", "-1", NULL}, "--u: '-1' is not an integer"},
+        {{"ptest", "--n", "1", "--x", "nan", NULL}, "--x: 'nan' is not a number in [0.5, 1.5]"},
+        {{"ptest", "--n", "1", "--v", "0", NULL}, "--v: '0' is not 2 comma-separated numbers"},
+        {{"ptest", "--n", "1", "--name", "abcde", NULL}, "--name: 'abcde' is not a name of 1 to 4"},
+        {{"ptest", "--n", "1", "--name", "", NULL}, "--name: '' is not a name"},
+        {{"ptest", "--n", "1", "--choice", "blue", NULL}, "--choice: 'blue' is not one of red|green"},
+        {{"ptest", "--n", "1", "--name", "-x", NULL}, "--name: missing value"},
+        {{"ptest", "--n", "--flag", NULL}, "--n: missing value"},
+        {{"ptest", "--n", "1", "--name", NULL}, "--name: missing value"},
+        {{"ptest", "--n", "1", "--bogus", NULL}, "unknown option '--bogus'"},
+        {{"ptest", "--n", "1", "--bogus", "1", NULL}, "unknown option '--bogus'"},
+        {{"ptest", "--n", "1", "word", NULL}, "unexpected argument 'word'"},
+        {{"ptest", "--flag", NULL}, "--n is required"},
+        {{"ptest", "--n", "1", "--dep", "z", NULL}, "--dep: needs --name"},
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        given = 12345;
+        ck_assert_int_eq(parse_args(bad[k].a, &o, &given, msg, sizeof msg), CLI_BAD);
+        ck_assert_uint_eq(given, 12345); /* untouched on error */
+        ck_assert_msg(strncmp(msg, "rlarm ptest: ", 13) == 0 && strstr(msg, bad[k].want) &&
+                          strchr(msg, '\n') == msg + strlen(msg) - 1,
+                      "want '%s' in one line, got '%s'", bad[k].want, msg);
+    }
+    /* --help and -h anywhere: the usage on stdout, nothing on stderr, no exit() */
+    const char *h1[] = {"ptest", "-h", NULL}, *h2[] = {"ptest", "--n", "99", "--help", NULL};
+    ck_assert_int_eq(parse_args(h1, &o, NULL, msg, sizeof msg), CLI_HELP);
+    ck_assert_int_eq(parse_args(h2, &o, NULL, msg, sizeof msg), CLI_HELP);
+    ck_assert_str_eq(msg, "");
+    ck_assert_int_eq(cli_exit(CLI_HELP), 0);
+    ck_assert_int_eq(cli_exit(CLI_BAD), EXIT_BADARG);
+}
+END_TEST
+
+/* The slips of the hand-written parsers, each through the real command. */
+START_TEST(command_option_slips)
+{
+    char run[128], msg[2048];
+    snprintf(run, sizeof run, "%s/run", dir);
+    /* -h and --help: exit 0 and nothing on stderr for every command */
+    for (size_t i = 0; i < cli_n_cmds; i++)
+        for (int h = 0; h < 2; h++) {
+            const char *a[] = {cli_cmds[i]->name, h ? "--help" : "-h", NULL};
+            ck_assert_int_eq(run_cmd(cli_cmds[i]->run, a, msg, sizeof msg), 0);
+            ck_assert_msg(msg[0] == '\0', "%s %s: stderr '%s'", a[0], a[1], msg);
+        }
+    /* train --out --force: a missing value, not a folder called --force */
+    const char *f1[] = {"train", "--out", "--force", NULL};
+    bad_args(cmd_train, f1, "--out: missing value");
+    ck_assert(!exists("--force"));
+    /* a trailing unknown option is unknown, not "missing value for --bogus" */
+    const char *f2[] = {"train", "--out", run, "--bogus", NULL};
+    bad_args(cmd_train, f2, "unknown option '--bogus'");
+    /* eval --summary without --out: refused, naming both */
+    const char *f3[] = {"eval", "--summary", NULL};
+    bad_args(cmd_eval, f3, "--summary: needs --out");
+    const char *f4[] = {"eval", "--trace", "motion1", NULL};
+    bad_args(cmd_eval, f4, "--trace: needs --out");
+    /* one model list: train, simulate and the scenario file name the same values */
+    const char *f5[] = {"train", "--model", "stiff", NULL};
+    bad_args(cmd_train, f5, "'stiff' is not one of paper|rigid");
+    const char *f6[] = {"simulate", "--model", "stiff", NULL};
+    bad_args(cmd_simulate, f6, "'stiff' is not one of paper|rigid");
+    ck_assert_str_eq(arm_model_name[ARM_MODEL_PAPER], "paper");
+    ck_assert_str_eq(arm_model_name[ARM_MODEL_RIGID], "rigid");
+    ck_assert_ptr_null(arm_model_name[ARM_MODEL_COUNT]);
+    /* the range is named */
+    const char *f7[] = {"train", "--cycles", "0", NULL};
+    bad_args(cmd_train, f7, "--cycles: '0' is not an integer in [1, 100000]");
+    const char *f8[] = {"pil", "--format", "f64", NULL};
+    bad_args(cmd_pil, f8, "--format: 'f64' is not one of f32|i16");
+    const char *f9[] = {"bench", "--warmup", NULL};
+    bad_args(cmd_bench, f9, "--warmup: missing value");
+    const char *f10[] = {"cspace", "--scenario", "--help2", NULL};
+    bad_args(cmd_cspace, f10, "--scenario: missing value");
+    ck_assert(!exists(run));
+}
+END_TEST
+
+/* README.md's command list is `rlarm help --markdown`, from the tables. */
+START_TEST(readme_command_list)
+{
+    static char readme[1 << 17], gen[1 << 16];
+    const size_t n = slurp("README.md", (unsigned char *)readme, sizeof readme - 1);
+    readme[n] = '\0';
+    FILE *f = tmpfile();
+    ck_assert_ptr_nonnull(f);
+    cli_markdown(f);
+    rewind(f);
+    const size_t g = fread(gen, 1, sizeof gen - 1, f);
+    gen[g] = '\0';
+    fclose(f);
+    const char *begin = strstr(readme, "<!-- generated by `build/rlarm help --markdown`");
+    ck_assert_msg(begin != NULL, "README.md: no generated command list");
+    ck_assert_msg(strncmp(begin, gen, g) == 0 && strncmp(begin + g, "\n<!-- end -->", 13) == 0,
+                  "README.md's command list differs from `build/rlarm help --markdown`: "
+                  "paste its output between the markers");
+}
+END_TEST
+
 Suite *robust_suite(void)
 {
     Suite *s = suite_create("robust");
@@ -735,5 +907,11 @@ Suite *robust_suite(void)
     tcase_add_test(c, simulate_bad_options);
     tcase_add_test(c, bad_scenario_writes_nothing);
     suite_add_tcase(s, c);
+    TCase *o = tcase_create("options");
+    tcase_add_checked_fixture(o, setup, teardown);
+    tcase_add_test(o, parser_every_kind);
+    tcase_add_test(o, command_option_slips);
+    tcase_add_test(o, readme_command_list);
+    suite_add_tcase(s, o);
     return s;
 }

@@ -1,14 +1,61 @@
 /*
- * cli.h - the subcommands of build/rlarm and the argument parsing they share.
+ * cli.h - the subcommands of build/rlarm and their options.
+ *
+ * Every subcommand has one table of its options (cli_opt_t: name, kind, range or
+ * allowed values, destination field, help text) in its cmd_*.c. One parser reads
+ * every table (cli_parse), and --help / -h, `rlarm help` and `rlarm help
+ * --markdown` (the README's command list, checked by make check) print from them.
  *
  * Every subcommand returns its exit code: 0 success, 1 a run-time failure
- * (I/O), 2 bad arguments or a bad input file. Errors are one line on stderr,
- * "rlarm CMD: ...", naming the argument or field and its allowed range.
+ * (I/O), 2 bad arguments or a bad input file (EXIT_BADARG). Errors are one line on
+ * stderr, "rlarm CMD: ...", naming the option or field and its allowed range.
  */
 #ifndef RLARM_CLI_H
 #define RLARM_CLI_H
 
+#include <stddef.h>
+#include <stdio.h>
+
 #define EXIT_BADARG 2
+
+/* What an option's value is, and the type of its destination field. */
+typedef enum {
+    CLI_FLAG,    /* no value; int, set to 1 */
+    CLI_INT,     /* a decimal integer in [lo, hi]; long */
+    CLI_UINT,    /* a decimal integer in [lo, hi], lo >= 0; uint32_t */
+    CLI_DOUBLE,  /* a finite number in [lo, hi]; double */
+    CLI_DOUBLES, /* `count` comma-separated finite numbers, each in [lo, hi]; double[count] */
+    CLI_STRING,  /* a text of 1 to hi characters (a file or folder name); const char * */
+    CLI_ENUM     /* one of `choices`; int, the index of the choice */
+} cli_kind_t;
+
+typedef struct {
+    const char *name;           /* "--seed" */
+    cli_kind_t kind;            /* what the value is */
+    const char *value;          /* the value's name in the usage ("N", "FILE"); NULL for FLAG, ENUM */
+    size_t offset;              /* destination: offsetof(the command's options struct, field) */
+    double lo, hi;              /* INT, UINT, DOUBLE(S): allowed range; STRING: at most hi characters */
+    int count;                  /* DOUBLES: how many numbers */
+    const char *const *choices; /* ENUM: the allowed values, NULL-terminated */
+    const char *needs;          /* an option this one needs beside it, or NULL */
+    int required;               /* 1: the command needs this option */
+    const char *help;           /* one line: what it sets, and its default */
+} cli_opt_t;
+
+/* A subcommand: its options and what it does. */
+typedef struct {
+    const char *name;     /* "train" */
+    const char *summary;  /* one line for `rlarm help` and the README */
+    const char *about;    /* the --help text after the usage line */
+    const cli_opt_t *opts; /* its options */
+    size_t n_opts;        /* how many */
+    int (*run)(int argc, char **argv); /* argv[0] is the command's name */
+} cli_cmd_t;
+
+/* The subcommands, in the order `rlarm help` lists them. */
+extern const cli_cmd_t cli_simulate, cli_train, cli_eval, cli_cspace, cli_bench, cli_pil;
+extern const cli_cmd_t *const cli_cmds[];
+extern const size_t cli_n_cmds;
 
 int cmd_simulate(int argc, char **argv);
 int cmd_train(int argc, char **argv);
@@ -17,6 +64,31 @@ int cmd_bench(int argc, char **argv);
 int cmd_cspace(int argc, char **argv);
 int cmd_pil(int argc, char **argv);
 
+/* cli_parse's results besides 0. */
+#define CLI_HELP 1  /* --help or -h: the usage is on stdout; exit 0 */
+#define CLI_BAD (-1) /* a usage error, printed on stderr; exit EXIT_BADARG */
+
+/* Parse argv[1..argc) of command c into the struct at dest (defaults already in
+ * it), by c's table: 0, CLI_HELP or CLI_BAD. Each option given sets bit k of
+ * *given (k its index in the table; given may be NULL). Refused, each with one line
+ * naming the option: an unknown option, an argument that is no option, a missing
+ * value (the end of argv, or a value that is itself an option: "--out --force"),
+ * a value out of its range or not among the choices, a required option missing,
+ * an option without the option it needs. */
+int cli_parse(const cli_cmd_t *c, int argc, char **argv, void *dest, unsigned long *given);
+
+/* 1 when option `name` of c is among the bits of given (from cli_parse). */
+int cli_given(const cli_cmd_t *c, unsigned long given, const char *name);
+
+/* The exit code for a cli_parse result other than 0: 0 for CLI_HELP, else EXIT_BADARG. */
+int cli_exit(int parse_rc);
+
+/* c's usage, from its table. */
+void cli_usage(FILE *f, const cli_cmd_t *c);
+
+/* The README's command list, from every table (`rlarm help --markdown`). */
+void cli_markdown(FILE *f);
+
 /* Print "rlarm CMD: <message>" and a newline on stderr; returns EXIT_BADARG. */
 int cli_error(const char *cmd, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -24,20 +96,11 @@ int cli_error(const char *cmd, const char *fmt, ...)
 #endif
     ;
 
-/* Parse a finite double in [lo, hi] from text. 0 on success; otherwise prints
- * "rlarm CMD: NAME: ..." with the allowed range and returns -1. */
-int cli_double(const char *cmd, const char *name, const char *text, double lo, double hi,
-               double *out);
-
-/* Parse an integer in [lo, hi]; as cli_double. */
-int cli_long(const char *cmd, const char *name, const char *text, long lo, long hi, long *out);
-
-/* Parse exactly n comma-separated finite doubles, each in [lo, hi]; as cli_double. */
-int cli_doubles(const char *cmd, const char *name, const char *text, int n, double lo,
-                double hi, double *out);
-
-/* The value of option argv[*i] ("--name VALUE"): advances *i and returns the value,
- * or prints "missing value for --name" and returns NULL. */
-const char *cli_value(const char *cmd, int argc, char **argv, int *i);
+/* The same line; returns code (1 for a run-time failure). */
+int cli_fail(const char *cmd, int code, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
 
 #endif /* RLARM_CLI_H */

@@ -8,6 +8,7 @@
  * replay is the simulation of exactly those cycles; the rest is learning and
  * bookkeeping. Times are the process's CPU time, so that other processes on a
  * shared machine slow the figures less (they still share caches and cores). */
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -88,29 +89,31 @@ static double replay(const scenario_t *s)
     return cpu_now() - t0;
 }
 
+/* Options as parsed. */
+typedef struct {
+    long warm, cycles; /* --warmup, --cycles */
+} bench_opts_t;
+
+static const cli_opt_t bench_opts[] = {
+    {"--warmup", CLI_INT, "N", offsetof(bench_opts_t, warm), 0, 1000, 0, NULL, NULL, 0,
+     "warm-up cycles from scratch (default 30, the plateau)"},
+    {"--cycles", CLI_INT, "N", offsetof(bench_opts_t, cycles), 1, 100, 0, NULL, NULL, 0,
+     "cycles per repetition (default 10)"},
+};
+
+const cli_cmd_t cli_bench = {
+    CMD, "measure training throughput",
+    "Case 2 training: the warm-up cycles, then 5 repetitions of N cycles from the same\n"
+    "state: training throughput, and the simulation's share from an exact replay.",
+    bench_opts, sizeof bench_opts / sizeof bench_opts[0], cmd_bench};
+
 int cmd_bench(int argc, char **argv)
 {
-    long warm = 30, cycles = 10;
-    for (int i = 1; i < argc; i++) {
-        const char *v;
-        if (!strcmp(argv[i], "--help")) {
-            puts("usage: rlarm bench [--warmup N] [--cycles N]\n"
-                 "Case 2 training: N warm-up cycles (default 30, the plateau), then 5\n"
-                 "repetitions of N cycles (default 10) from the same state: training\n"
-                 "throughput, and the simulation's share from an exact replay.");
-            return 0;
-        } else if (!(v = cli_value(CMD, argc, argv, &i))) {
-            return EXIT_BADARG;
-        } else if (!strcmp(argv[i - 1], "--warmup")) {
-            if (cli_long(CMD, "--warmup", v, 0, 1000, &warm))
-                return EXIT_BADARG;
-        } else if (!strcmp(argv[i - 1], "--cycles")) {
-            if (cli_long(CMD, "--cycles", v, 1, 100, &cycles))
-                return EXIT_BADARG;
-        } else {
-            return cli_error(CMD, "unknown option '%s' (see --help)", argv[i - 1]);
-        }
-    }
+    bench_opts_t o = {30, 10};
+    const int prc = cli_parse(&cli_bench, argc, argv, &o, NULL);
+    if (prc != 0)
+        return cli_exit(prc);
+    const long warm = o.warm, cycles = o.cycles;
     static scenario_t s;
     static preset_t p;
     static trainer_t t, t_saved;
@@ -118,7 +121,7 @@ int cmd_bench(int argc, char **argv)
     preset_get("case2", &s, 0, &p);
     rec = malloc(sizeof *rec * MAX_REC);
     if (!rec)
-        return cli_error(CMD, "out of memory"), 1;
+        return cli_fail(CMD, 1, "out of memory");
     trainer_init(&t, &s, &p, weights, 1, 1);
     uint64_t warm_steps = 0, steps = 0;
     const double warm_s = timed_cycles(&t, warm, &warm_steps);

@@ -1,6 +1,6 @@
 /* cmd_cspace.c - `rlarm cspace`: the configuration-space map as CSV. */
+#include <stddef.h>
 #include <stdio.h>
-#include <string.h>
 
 #include "app/cli.h"
 #include "io/scenario_file.h"
@@ -8,27 +8,33 @@
 
 #define CMD "cspace"
 
+typedef struct {
+    const char *scenario; /* --scenario */
+} cspace_opts_t;
+
+static const cli_opt_t cspace_opts[] = {
+    {"--scenario", CLI_STRING, "FILE", offsetof(cspace_opts_t, scenario), 0, 4096, 0, NULL, NULL,
+     0, "the scenario file (default: the built-in scenario)"},
+};
+
+const cli_cmd_t cli_cspace = {
+    CMD, "print the configuration-space map as CSV",
+    "Prints i1,i2,theta1,theta2,label for the 240 x 240 grid over the joint box\n"
+    "(label 0 blocked, 1 free but trapped, 2 free and reachable).",
+    cspace_opts, sizeof cspace_opts / sizeof cspace_opts[0], cmd_cspace};
+
 int cmd_cspace(int argc, char **argv)
 {
     static scenario_t scn;
     static cspace_t map;
     char err[512];
+    cspace_opts_t o = {NULL};
+    const int prc = cli_parse(&cli_cspace, argc, argv, &o, NULL);
+    if (prc != 0)
+        return cli_exit(prc);
     scn_default(&scn);
-    for (int i = 1; i < argc; i++) {
-        const char *v;
-        if (!strcmp(argv[i], "--help")) {
-            puts("usage: rlarm cspace [--scenario FILE]\n"
-                 "Prints i1,i2,theta1,theta2,label for the 240 x 240 grid over the joint box\n"
-                 "(label 0 blocked, 1 free but trapped, 2 free and reachable).");
-            return 0;
-        } else if (strcmp(argv[i], "--scenario") != 0) {
-            return cli_error(CMD, "unknown option '%s' (see --help)", argv[i]);
-        } else if (!(v = cli_value(CMD, argc, argv, &i))) {
-            return EXIT_BADARG;
-        } else if (scn_load(&scn, v, err, sizeof err) != 0) {
-            return cli_error(CMD, "%s", err);
-        }
-    }
+    if (o.scenario && scn_load(&scn, o.scenario, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err);
     cspace_build(&map, &scn);
     puts("i1,i2,theta1,theta2,label");
     for (int a = 0; a < CSPACE_N; a++)

@@ -1,6 +1,7 @@
 /* cmd_eval.c - `rlarm eval`: the greedy policy from the fixed start set, and the
  * summary beside the paper's figures. */
 #include <errno.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,17 +12,6 @@
 #include "learn/eval.h"
 
 #define CMD "eval"
-
-static void usage(void)
-{
-    puts("usage: rlarm eval [--tables FILE] [--out DIR] [--random N] [--seed N]\n"
-         "                  [--trace NAME,NAME...|all] [--scenario FILE] [--summary]\n"
-         "Runs the greedy policy (mu, no sampling) of FILE (default runs/last/tables.bin)\n"
-         "from the fixed start set (and N random starts) and prints the rates. With --out,\n"
-         "writes DIR/eval.csv, DIR/trace_<start>.csv (motion1 and motion2 unless --trace\n"
-         "says otherwise) and DIR/summary.txt. --summary adds the training log's figures\n"
-         "(DIR/log.csv) beside the paper's.");
-}
 
 static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
 static eval_start_t starts[EVAL_MAX_STARTS];
@@ -45,12 +35,10 @@ static int listed(const char *list, const char *name)
     return 0;
 }
 
-/* --trace: "all", or comma-separated names of starts; needs --out. 0, or -1 after
- * printing the error. */
-static int check_trace(const char *list, const char *out, const eval_start_t *st, int n)
+/* --trace: "all", or comma-separated names of starts. 0, or -1 after printing the
+ * error. */
+static int check_trace(const char *list, const eval_start_t *st, int n)
 {
-    if (!out)
-        return cli_error(CMD, "--trace: needs --out DIR (the traces are files there)"), -1;
     if (!strcmp(list, "all"))
         return 0;
     for (const char *p = list;;) {
@@ -62,7 +50,7 @@ static int check_trace(const char *list, const char *out, const eval_start_t *st
         if (!found)
             return cli_error(CMD, "--trace: '%.*s' is not a start (allowed: all, motion1, "
                                   "motion2, gridNNN, randNNNN; comma-separated)",
-                             (int)(len < 40 ? len : 40), p), -1;
+                             (int)(len < 40 ? len : 40), p);
         if (!c)
             return 0;
         p = c + 1;
@@ -183,40 +171,47 @@ static void print_log_summary(FILE *f, const char *dir, const char *preset)
             steps[c200] / 5000.0, is1 ? "~20" : "~23");
 }
 
+/* Options as parsed. */
+typedef struct {
+    const char *tables, *out, *trace, *scenario; /* --tables, --out, --trace, --scenario */
+    long n_random, seed;                         /* --random, --seed */
+    int summary;                                 /* --summary */
+} eval_opts_t;
+
+#define O(f) offsetof(eval_opts_t, f)
+static const cli_opt_t eval_opts[] = {
+    {"--tables", CLI_STRING, "FILE", O(tables), 0, 4096, 0, NULL, NULL, 0,
+     "trained tables or a checkpoint (default runs/last/tables.bin)"},
+    {"--out", CLI_STRING, "DIR", O(out), 0, 1000, 0, NULL, NULL, 0,
+     "write DIR/eval.csv, DIR/summary.txt and the traces there"},
+    {"--random", CLI_INT, "N", O(n_random), 0, EVAL_MAX_STARTS - 500, 0, NULL, NULL, 0,
+     "random starts besides the fixed set (default 0)"},
+    {"--seed", CLI_INT, "N", O(seed), 0, 2147483647.0, 0, NULL, NULL, 0,
+     "seed of the random starts (default 1)"},
+    {"--trace", CLI_STRING, "NAME,NAME...|all", O(trace), 0, 4096, 0, NULL, "--out", 0,
+     "starts to write DIR/trace_<start>.csv for (default motion1,motion2)"},
+    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, 4096, 0, NULL, NULL, 0,
+     "the scenario the tables were trained for (default: the built-in one)"},
+    {"--summary", CLI_FLAG, NULL, O(summary), 0, 0, 0, NULL, "--out", 0,
+     "add the training figures of DIR/log.csv beside the paper's"},
+};
+#undef O
+
+const cli_cmd_t cli_eval = {
+    CMD, "evaluate trained tables from the fixed start set",
+    "Runs the greedy policy (mu, no sampling) of the tables from the fixed start set\n"
+    "(and N random starts) and prints the rates.",
+    eval_opts, sizeof eval_opts / sizeof eval_opts[0], cmd_eval};
+
 int cmd_eval(int argc, char **argv)
 {
-    const char *tables = "runs/last/tables.bin", *out = NULL, *trace = NULL, *scn_path = NULL;
-    long n_random = 0, seed = 1;
-    int summary = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = NULL;
-        if (!strcmp(a, "--help")) {
-            usage();
-            return 0;
-        } else if (!strcmp(a, "--summary")) {
-            summary = 1;
-        } else if (!(v = cli_value(CMD, argc, argv, &i))) {
-            return EXIT_BADARG;
-        } else if (!strcmp(a, "--tables")) {
-            tables = v;
-        } else if (!strcmp(a, "--out")) {
-            if (strlen(v) == 0 || strlen(v) > 1000)
-                return cli_error(CMD, "--out: a folder name of 1 to 1000 characters");
-            out = v;
-        } else if (!strcmp(a, "--trace")) {
-            trace = v;
-        } else if (!strcmp(a, "--scenario")) {
-            scn_path = v;
-        } else if (!strcmp(a, "--random")) {
-            if (cli_long(CMD, "--random", v, 0, EVAL_MAX_STARTS - 500, &n_random))
-                return EXIT_BADARG;
-        } else if (!strcmp(a, "--seed")) {
-            if (cli_long(CMD, "--seed", v, 0, 2147483647L, &seed))
-                return EXIT_BADARG;
-        } else {
-            return cli_error(CMD, "unknown option '%s' (see --help)", a);
-        }
-    }
+    eval_opts_t o = {"runs/last/tables.bin", NULL, NULL, NULL, 0, 1, 0};
+    const int prc = cli_parse(&cli_eval, argc, argv, &o, NULL);
+    if (prc != 0)
+        return cli_exit(prc);
+    const char *tables = o.tables, *out = o.out, *trace = o.trace, *scn_path = o.scenario;
+    const long n_random = o.n_random, seed = o.seed;
+    const int summary = o.summary;
     static scenario_t scn;
     static cspace_t map;
     tbl_meta_t meta;
@@ -229,7 +224,7 @@ int cmd_eval(int argc, char **argv)
     cspace_build(&map, &scn);
     const int n = eval_starts(&scn, &map, (int)n_random, (unsigned long)seed, starts,
                               EVAL_MAX_STARTS);
-    if (trace && check_trace(trace, out, starts, n) != 0)
+    if (trace && check_trace(trace, starts, n) != 0)
         return EXIT_BADARG;
     eval_greedy_t g = {&meta.layout, weights};
     for (int i = 0; i < n; i++) {
@@ -238,15 +233,15 @@ int cmd_eval(int argc, char **argv)
             char path[1100];
             snprintf(path, sizeof path, "%s/trace_%s.csv", out, starts[i].name);
             if (!(tf = fopen(path, "w")))
-                return cli_error(CMD, "%s: cannot write: %s", path, strerror(errno)), 1;
+                return cli_fail(CMD, 1, "%s: cannot write: %s", path, strerror(errno));
             fputs(csv_trace_header, tf);
         }
         eval_run(&scn, &starts[i], eval_greedy, &g, tf ? csv_trace_row : NULL, tf, &results[i]);
         if (tf && fclose(tf) != 0)
-            return cli_error(CMD, "trace: write failed"), 1;
+            return cli_fail(CMD, 1, "trace: write failed");
     }
     if (out && csv_eval_write(out, starts, results, n, err, sizeof err) != 0)
-        return cli_error(CMD, "%s", err), 1;
+        return cli_fail(CMD, 1, "%s", err);
     tally_t reach, all;
     tally(starts, results, n, 1, &reach);
     tally(starts, results, n, 0, &all);
@@ -259,11 +254,11 @@ int cmd_eval(int argc, char **argv)
     for (FILE *f = stdout; f; f = (f == stdout ? sf : NULL)) {
         fprintf(f, "%s, seed %llu, %u cycles, %s model, %u cells%s: greedy evaluation\n",
                 meta.preset, (unsigned long long)meta.seed, meta.cycles,
-                meta.model ? "rigid" : "paper", meta.layout.size,
+                arm_model_name[meta.model], meta.layout.size,
                 meta.layout.hashed ? " (hashed)" : "");
         print_tally(f, "reachable starts", &reach);
         print_tally(f, "all starts", &all);
-        if (summary && out)
+        if (summary)
             print_log_summary(f, out, meta.preset);
     }
     if (sf)

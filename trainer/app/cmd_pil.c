@@ -10,6 +10,7 @@
  * the host integrates. Start by start, outcome, steps and every torque's bits must
  * equal the host reference's; any difference fails the command (exit 1).
  */
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,18 +24,6 @@
 #include "rlarm_ctrl.h"
 
 #define CMD "pil"
-
-static void usage(void)
-{
-    puts("usage: rlarm pil [--tables FILE] [--format f32|i16] [--firmware ELF] [--qemu PATH]\n"
-         "                 [--csv] [--scenario FILE]\n"
-         "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with FILE's tables\n"
-         "(default runs/last/tables.bin) in float32 or int16 from the fixed start set, on\n"
-         "the host. With --firmware, also runs ELF under qemu-system-arm -M mps2-an386 in\n"
-         "closed loop and requires the same outcome, steps and torque bits at every start.\n"
-         "--csv prints one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts\n"
-         "(flash_bytes: the mu1 and mu2 tables).");
-}
 
 static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
 static float f32_tab[2][RLARM_CMAC_CAPACITY];
@@ -83,9 +72,9 @@ static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v
     trainer_input(s, x);
     const int rc = pil_link_step(&c->link, x, tf, line, sizeof line);
     if (rc == -1)
-        return cli_error(CMD, "firmware did not answer at start %d step %d", c->start, c->step), 3;
+        return cli_fail(CMD, 3, "firmware did not answer at start %d step %d", c->start, c->step);
     if (rc != 0)
-        return cli_error(CMD, "firmware said '%s' at start %d step %d", line, c->start, c->step), 3;
+        return cli_fail(CMD, 3, "firmware said '%s' at start %d step %d", line, c->start, c->step);
     if (c->step < c->max_steps) {
         const uint32_t *r =
             c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) * 3u;
@@ -125,36 +114,51 @@ static void count(const eval_result_t *r, int n, counts_t *c)
     }
 }
 
+/* Options as parsed. */
+typedef struct {
+    const char *tables, *elf, *qemu, *scenario; /* --tables, --firmware, --qemu, --scenario */
+    int format;                                 /* --format: index in formats[] */
+    int csv;                                    /* --csv */
+} pil_opts_t;
+
+/* Table formats, in the order of CTRL_FMT_F32, CTRL_FMT_I16. */
+static const char *const formats[] = {"f32", "i16", NULL};
+
+#define O(f) offsetof(pil_opts_t, f)
+static const cli_opt_t pil_opts[] = {
+    {"--tables", CLI_STRING, "FILE", O(tables), 0, 4096, 0, NULL, NULL, 0,
+     "trained tables (default runs/last/tables.bin)"},
+    {"--format", CLI_ENUM, NULL, O(format), 0, 0, 0, formats, NULL, 0,
+     "the controller's tables: float32 or int16 quantized (default f32)"},
+    {"--firmware", CLI_STRING, "ELF", O(elf), 0, 4096, 0, NULL, NULL, 0,
+     "also run ELF under qemu in closed loop: processor in the loop"},
+    {"--qemu", CLI_STRING, "PATH", O(qemu), 0, 4096, 0, NULL, NULL, 0,
+     "the qemu to run (default qemu-system-arm)"},
+    {"--csv", CLI_FLAG, NULL, O(csv), 0, 0, 0, NULL, NULL, 0,
+     "print one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts"},
+    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, 4096, 0, NULL, NULL, 0,
+     "the scenario the tables were trained for (default: the built-in one)"},
+};
+#undef O
+
+const cli_cmd_t cli_pil = {
+    CMD, "the firmware's controller in closed loop (host, or qemu: PIL)",
+    "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with the tables in\n"
+    "float32 or int16 from the fixed start set, on the host. With --firmware, also runs\n"
+    "ELF under qemu-system-arm -M mps2-an386 in closed loop and requires the same\n"
+    "outcome, steps and torque bits at every start. --csv's flash_bytes: the mu1 and mu2\n"
+    "tables.",
+    pil_opts, sizeof pil_opts / sizeof pil_opts[0], cmd_pil};
+
 int cmd_pil(int argc, char **argv)
 {
-    const char *tables = "runs/last/tables.bin", *format = "f32", *elf = NULL;
-    const char *qemu = "qemu-system-arm", *scn_path = NULL;
-    int csv = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = NULL;
-        if (!strcmp(a, "--help")) {
-            usage();
-            return 0;
-        } else if (!strcmp(a, "--csv")) {
-            csv = 1;
-        } else if (!(v = cli_value(CMD, argc, argv, &i))) {
-            return EXIT_BADARG;
-        } else if (!strcmp(a, "--tables")) {
-            tables = v;
-        } else if (!strcmp(a, "--format")) {
-            if (strcmp(v, "f32") != 0 && strcmp(v, "i16") != 0)
-                return cli_error(CMD, "--format: '%s' is not f32 or i16", v);
-            format = v;
-        } else if (!strcmp(a, "--firmware")) {
-            elf = v;
-        } else if (!strcmp(a, "--qemu")) {
-            qemu = v;
-        } else if (!strcmp(a, "--scenario")) {
-            scn_path = v;
-        } else {
-            return cli_error(CMD, "unknown option '%s' (see --help)", a);
-        }
-    }
+    pil_opts_t o = {"runs/last/tables.bin", NULL, "qemu-system-arm", NULL, 0, 0};
+    const int prc = cli_parse(&cli_pil, argc, argv, &o, NULL);
+    if (prc != 0)
+        return cli_exit(prc);
+    const char *tables = o.tables, *format = formats[o.format], *elf = o.elf, *qemu = o.qemu;
+    const char *scn_path = o.scenario;
+    const int csv = o.csv;
     static scenario_t scn;
     static cspace_t map;
     tbl_meta_t meta;
@@ -165,7 +169,7 @@ int cmd_pil(int argc, char **argv)
 
     /* The descriptor, as the exporter writes it into the header. */
     static ctrl_tables_t tab;
-    const int i16 = !strcmp(format, "i16");
+    const int i16 = o.format == 1;
     const uint32_t size = meta.layout.size;
     memset(&tab, 0, sizeof tab);
     tab.version = CTRL_TABLES_VERSION;
@@ -198,7 +202,7 @@ int cmd_pil(int argc, char **argv)
     ctx.max_steps = scn.max_steps;
     ctx.rec = calloc((size_t)n * (size_t)scn.max_steps * 3u, sizeof *ctx.rec);
     if (!ctx.rec)
-        return cli_error(CMD, "out of memory"), 1;
+        return cli_fail(CMD, 1, "out of memory");
 
     /* Host reference; for float tables also the trainer's greedy evaluation. */
     int greedy_same = 0;
@@ -233,7 +237,7 @@ int cmd_pil(int argc, char **argv)
 
     /* Processor in the loop. */
     if (pil_link_start(&ctx.link, qemu, elf) != 0)
-        return cli_error(CMD, "cannot start %s", qemu), 1;
+        return cli_fail(CMD, 1, "cannot start %s", qemu);
     char line[256];
     int bad = 0;
     uint32_t crc = 0;

@@ -8,6 +8,7 @@
  * shows the model alone. It uses arm_step with free_arm = 1, the training path.
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,120 +22,59 @@
 #define SIM_MAX_ANGLE 1e3   /* rad */
 #define SIM_MAX_RATE 1e4    /* rad/s */
 
-static const char sim_usage[] =
-    "usage: rlarm simulate [--model paper|rigid] --state TH1,TH1DOT,TH2,TH2DOT\n"
-    "                      (--torque T1,T2 | --torques FILE) --steps N\n"
-    "                      [--dt SECONDS] [--substep SECONDS]\n"
-    "\n"
-    "Integrates the free arm (RK4) for N control steps of dt (default 0.02 s) with\n"
-    "substeps of substep (default 0.01 s; dt must be a whole multiple of it) and\n"
-    "prints CSV on stdout: step,t,theta1,theta1dot,theta2,theta2dot,tip_x,tip_y for\n"
-    "steps 0..N, every number as %.17g. Angles rad, rates rad/s, torques Nm, tip m.\n"
-    "The arm is free: no obstacles, no joint limits, no destination, and no torque\n"
-    "saturation (the given torques are applied as they are).\n"
-    "  --model     dynamics: paper (eqs. 16-17, gravity sign fixed; default) or rigid\n"
-    "  --torque    constant torques for every step\n"
-    "  --torques   FILE with one 'tau1,tau2' line per control step (at least N lines)\n";
-
 /* Options as parsed. */
 typedef struct {
-    scenario_t scn;     /* model, dt, substep; the rest unused by the free arm */
-    arm_state_t start;  /* initial state */
+    int model;          /* --model: arm_model_t */
+    double state[4];    /* --state: th1, th1dot, th2, th2dot */
     double torque[2];   /* --torque */
     const char *file;   /* --torques, or NULL */
-    int have_torque;    /* --torque given */
-    int have_state;     /* --state given */
-    long steps;         /* --steps, -1 if missing */
+    long steps;         /* --steps */
+    double dt, substep; /* --dt, --substep */
 } sim_opts_t;
 
-static int parse_model(const char *v, arm_model_t *m)
-{
-    if (strcmp(v, "paper") == 0)
-        *m = ARM_MODEL_PAPER;
-    else if (strcmp(v, "rigid") == 0)
-        *m = ARM_MODEL_RIGID;
-    else
-        return cli_error(SIM_CMD, "--model: '%s' is not a model (allowed: paper, rigid)", v);
-    return 0;
-}
+#define O(f) offsetof(sim_opts_t, f)
+static const cli_opt_t sim_opts[] = {
+    {"--model", CLI_ENUM, NULL, O(model), 0, 0, 0, arm_model_name, NULL, 0,
+     "dynamics: paper (eqs. 16-17, gravity sign fixed) or rigid (default paper)"},
+    {"--state", CLI_DOUBLES, "TH1,TH1DOT,TH2,TH2DOT", O(state), -SIM_MAX_RATE, SIM_MAX_RATE, 4,
+     NULL, NULL, 1, "initial angles (rad, each within 1000) and rates (rad/s)"},
+    {"--torque", CLI_DOUBLES, "T1,T2", O(torque), -SIM_MAX_TORQUE, SIM_MAX_TORQUE, 2, NULL, NULL,
+     0, "constant torques for every step, Nm (this or --torques)"},
+    {"--torques", CLI_STRING, "FILE", O(file), 0, 4096, 0, NULL, NULL, 0,
+     "one 'tau1,tau2' line per control step, at least N lines (this or --torque)"},
+    {"--steps", CLI_INT, "N", O(steps), 0, SIM_MAX_STEPS, 0, NULL, NULL, 1,
+     "control steps to integrate"},
+    {"--dt", CLI_DOUBLE, "SECONDS", O(dt), 1e-6, 10.0, 0, NULL, NULL, 0,
+     "control interval (default 0.02)"},
+    {"--substep", CLI_DOUBLE, "SECONDS", O(substep), 1e-7, 10.0, 0, NULL, NULL, 0,
+     "RK4 step, dt a whole multiple of it (default 0.01)"},
+};
+#undef O
 
-static int parse_state(const char *v, arm_state_t *st)
+const cli_cmd_t cli_simulate = {
+    SIM_CMD, "integrate the free arm and print CSV",
+    "Integrates the free arm (RK4) for N control steps of dt with substeps of substep\n"
+    "and prints CSV on stdout: step,t,theta1,theta1dot,theta2,theta2dot,tip_x,tip_y for\n"
+    "steps 0..N, every number as %.17g. Angles rad, rates rad/s, torques Nm, tip m.\n"
+    "The arm is free: no obstacles, no joint limits, no destination, and no torque\n"
+    "saturation (the given torques are applied as they are).",
+    sim_opts, sizeof sim_opts / sizeof sim_opts[0], cmd_simulate};
+
+/* What the table cannot say: the angles' bound, one torque source, dt / substep. */
+static int check_opts(const sim_opts_t *o, unsigned long given)
 {
-    double x[4];
-    if (cli_doubles(SIM_CMD, "--state", v, 4, -SIM_MAX_RATE, SIM_MAX_RATE, x) != 0)
-        return -1;
-    if (fabs(x[0]) > SIM_MAX_ANGLE || fabs(x[2]) > SIM_MAX_ANGLE)
+    const double r = o->dt / o->substep;
+    if (fabs(o->state[0]) > SIM_MAX_ANGLE || fabs(o->state[2]) > SIM_MAX_ANGLE)
         return cli_error(SIM_CMD, "--state: angles must be in [%g, %g] rad", -SIM_MAX_ANGLE,
                          SIM_MAX_ANGLE);
-    st->th[0] = x[0];
-    st->thd[0] = x[1];
-    st->th[1] = x[2];
-    st->thd[1] = x[3];
-    return 0;
-}
-
-/* One option at argv[*i]; 0, or non-zero after printing the error. */
-static int parse_option(sim_opts_t *o, int argc, char **argv, int *i)
-{
-    const char *name = argv[*i];
-    const char *v = cli_value(SIM_CMD, argc, argv, i);
-    if (v == NULL)
-        return -1;
-    if (strcmp(name, "--model") == 0)
-        return parse_model(v, &o->scn.model);
-    if (strcmp(name, "--state") == 0) {
-        o->have_state = 1;
-        return parse_state(v, &o->start);
-    }
-    if (strcmp(name, "--torque") == 0) {
-        o->have_torque = 1;
-        return cli_doubles(SIM_CMD, "--torque", v, 2, -SIM_MAX_TORQUE, SIM_MAX_TORQUE,
-                           o->torque);
-    }
-    if (strcmp(name, "--torques") == 0) {
-        o->file = v;
-        return 0;
-    }
-    if (strcmp(name, "--steps") == 0)
-        return cli_long(SIM_CMD, "--steps", v, 0, SIM_MAX_STEPS, &o->steps);
-    if (strcmp(name, "--dt") == 0)
-        return cli_double(SIM_CMD, "--dt", v, 1e-6, 10.0, &o->scn.dt);
-    if (strcmp(name, "--substep") == 0)
-        return cli_double(SIM_CMD, "--substep", v, 1e-7, 10.0, &o->scn.substep);
-    return cli_error(SIM_CMD, "unknown option '%s' (see --help)", name);
-}
-
-/* Required options and the dt/substep relation. */
-static int check_opts(const sim_opts_t *o)
-{
-    double r = o->scn.dt / o->scn.substep;
-    if (!o->have_state)
-        return cli_error(SIM_CMD, "--state is required (see --help)");
-    if (o->steps < 0)
-        return cli_error(SIM_CMD, "--steps is required (see --help)");
-    if (o->have_torque == (o->file != NULL))
+    if (cli_given(&cli_simulate, given, "--torque") == (o->file != NULL))
         return cli_error(SIM_CMD, "give exactly one of --torque and --torques");
-    if (o->scn.substep > o->scn.dt || fabs(r - floor(r + 0.5)) > 1e-9 || r > 1e6)
+    if (o->substep > o->dt || fabs(r - floor(r + 0.5)) > 1e-9 || r > 1e6)
         return cli_error(SIM_CMD,
                          "--substep: %g must divide --dt = %g a whole number of times "
                          "(allowed: 1 to 1000000)",
-                         o->scn.substep, o->scn.dt);
+                         o->substep, o->dt);
     return 0;
-}
-
-static int parse_args(sim_opts_t *o, int argc, char **argv)
-{
-    memset(o, 0, sizeof *o);
-    scn_default(&o->scn);
-    o->scn.torque_max = HUGE_VAL; /* no saturation: see the header comment */
-    o->steps = -1;
-    for (int i = 1; i < argc; i++) {
-        if (strncmp(argv[i], "--", 2) != 0)
-            return cli_error(SIM_CMD, "unexpected argument '%s' (see --help)", argv[i]);
-        if (parse_option(o, argc, argv, &i) != 0)
-            return -1;
-    }
-    return check_opts(o);
 }
 
 /* One "tau1,tau2" line (a trailing newline or CR allowed). */
@@ -190,13 +130,19 @@ static void print_row(long step, double t, const arm_state_t *st)
 /* Integrates and prints; tau is 2 doubles per step, or NULL for the constant torque. */
 static int run(const sim_opts_t *o, const double *tau)
 {
-    arm_state_t st = o->start;
+    scenario_t scn;
+    arm_state_t st = {{o->state[0], o->state[2]}, {o->state[1], o->state[3]}};
     rl_event_t ev;
+    scn_default(&scn);
+    scn.model = (arm_model_t)o->model;
+    scn.dt = o->dt;
+    scn.substep = o->substep;
+    scn.torque_max = HUGE_VAL; /* no saturation: see the header comment */
     printf("step,t,theta1,theta1dot,theta2,theta2dot,tip_x,tip_y\n");
     print_row(0, 0.0, &st);
     for (long k = 0; k < o->steps; k++) {
-        arm_step(&o->scn, &st, tau != NULL ? tau + 2 * k : o->torque, 1, &ev);
-        print_row(k + 1, (double)(k + 1) * o->scn.dt, &st);
+        arm_step(&scn, &st, tau != NULL ? tau + 2 * k : o->torque, 1, &ev);
+        print_row(k + 1, (double)(k + 1) * scn.dt, &st);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
         fprintf(stderr, "rlarm %s: write error on stdout\n", SIM_CMD);
@@ -208,13 +154,15 @@ static int run(const sim_opts_t *o, const double *tau)
 int cmd_simulate(int argc, char **argv)
 {
     sim_opts_t o;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(sim_usage, stdout);
-            return 0;
-        }
-    }
-    if (parse_args(&o, argc, argv) != 0)
+    unsigned long given;
+    memset(&o, 0, sizeof o);
+    o.model = ARM_MODEL_PAPER;
+    o.dt = 0.02;
+    o.substep = 0.01;
+    const int rc0 = cli_parse(&cli_simulate, argc, argv, &o, &given);
+    if (rc0 != 0)
+        return cli_exit(rc0);
+    if (check_opts(&o, given) != 0)
         return EXIT_BADARG;
     if (o.file == NULL)
         return run(&o, NULL);

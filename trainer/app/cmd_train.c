@@ -3,6 +3,7 @@
 #include <glob.h>
 #include <math.h>
 #include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,89 +29,59 @@ static void on_sigint(int sig)
 }
 
 typedef struct {
-    const char *preset;     /* --preset */
-    long seed;              /* --seed */
-    long cycles;            /* --cycles: total cycles of the run */
-    long trials;            /* --trials per cycle */
-    long every;             /* --checkpoint-every */
-    long size;              /* --size: table cells, 0 = direct */
-    const char *out;        /* --out */
-    const char *scenario;   /* --scenario */
-    const char *model;      /* --model */
-    double sigma_min, sigma_max; /* --sigma-min, --sigma-max */
+    int preset;                 /* --preset: index in presets[] */
+    long seed;                  /* --seed */
+    uint32_t cycles;            /* --cycles: total cycles of the run */
+    uint32_t trials;            /* --trials per cycle */
+    uint32_t every;             /* --checkpoint-every */
+    uint32_t size;              /* --size: table cells, 0 = direct */
+    const char *out;            /* --out */
+    const char *scenario;       /* --scenario */
+    int model;                  /* --model: arm_model_t, -1 when not given */
+    double sigma_min, sigma_max; /* --sigma-min, --sigma-max; -1 when not given */
     int literal, resume, force;  /* --literal, --resume, --force */
 } train_opts_t;
 
-static void usage(void)
-{
-    puts("usage: rlarm train [--preset case1|case2] [--seed N] [--cycles N] [--trials N]\n"
-         "                   [--out DIR] [--resume] [--force] [--checkpoint-every N]\n"
-         "                   [--size CELLS] [--scenario FILE] [--model paper|rigid]\n"
-         "                   [--sigma-min NM] [--sigma-max NM] [--literal]\n"
-         "Trains from scratch (or from DIR/checkpoint.bin with --resume) and writes\n"
-         "DIR/log.csv as it goes, DIR/checkpoint.bin every few cycles and DIR/tables.bin\n"
-         "at the end. Defaults: case2, seed 1, 200 cycles of 5000 trials, DIR\n"
-         "runs/<preset>-s<seed>. --literal drops the mu and sigma bounds (the paper as\n"
-         "printed; it diverges). An existing run is only replaced with --force.");
-}
+/* The presets of learn/train.h's preset_get. */
+static const char *const presets[] = {"case1", "case2", NULL};
 
-static int parse(int argc, char **argv, train_opts_t *o)
-{
-    *o = (train_opts_t){"case2", 1, 200, 5000, 5, 0, NULL, NULL, NULL, -1, -1, 0, 0, 0};
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = NULL;
-        if (!strcmp(a, "--help")) {
-            usage();
-            exit(0);
-        } else if (!strcmp(a, "--resume")) {
-            o->resume = 1;
-        } else if (!strcmp(a, "--force")) {
-            o->force = 1;
-        } else if (!strcmp(a, "--literal")) {
-            o->literal = 1;
-        } else if (!(v = cli_value(CMD, argc, argv, &i))) {
-            return -1;
-        } else if (!strcmp(a, "--preset")) {
-            if (strcmp(v, "case1") != 0 && strcmp(v, "case2") != 0)
-                return cli_error(CMD, "--preset: '%s' is not one of case1, case2", v), -1;
-            o->preset = v;
-        } else if (!strcmp(a, "--seed")) {
-            if (cli_long(CMD, "--seed", v, 0, 2147483647L, &o->seed))
-                return -1;
-        } else if (!strcmp(a, "--cycles")) {
-            if (cli_long(CMD, "--cycles", v, 1, 100000, &o->cycles))
-                return -1;
-        } else if (!strcmp(a, "--trials")) {
-            if (cli_long(CMD, "--trials", v, 1, 1000000, &o->trials))
-                return -1;
-        } else if (!strcmp(a, "--checkpoint-every")) {
-            if (cli_long(CMD, "--checkpoint-every", v, 1, 100000, &o->every))
-                return -1;
-        } else if (!strcmp(a, "--size")) {
-            if (cli_long(CMD, "--size", v, 64, RLARM_CMAC_CAPACITY, &o->size))
-                return -1;
-        } else if (!strcmp(a, "--out")) {
-            if (strlen(v) == 0 || strlen(v) > 1000)
-                return cli_error(CMD, "--out: a folder name of 1 to 1000 characters"), -1;
-            o->out = v;
-        } else if (!strcmp(a, "--scenario")) {
-            o->scenario = v;
-        } else if (!strcmp(a, "--model")) {
-            if (strcmp(v, "paper") != 0 && strcmp(v, "rigid") != 0)
-                return cli_error(CMD, "--model: '%s' is not one of paper, rigid", v), -1;
-            o->model = v;
-        } else if (!strcmp(a, "--sigma-min")) {
-            if (cli_double(CMD, "--sigma-min", v, 0.01, 100, &o->sigma_min))
-                return -1;
-        } else if (!strcmp(a, "--sigma-max")) {
-            if (cli_double(CMD, "--sigma-max", v, 0.01, 100, &o->sigma_max))
-                return -1;
-        } else {
-            return cli_error(CMD, "unknown option '%s' (see --help)", a), -1;
-        }
-    }
-    return 0;
-}
+#define O(f) offsetof(train_opts_t, f)
+static const cli_opt_t train_opts[] = {
+    {"--preset", CLI_ENUM, NULL, O(preset), 0, 0, 0, presets, NULL, 0,
+     "CMAC layout and learning constants of Section 8.1 (default case2)"},
+    {"--seed", CLI_INT, "N", O(seed), 0, 2147483647.0, 0, NULL, NULL, 0, "seed (default 1)"},
+    {"--cycles", CLI_UINT, "N", O(cycles), 1, 100000, 0, NULL, NULL, 0,
+     "cycles of the whole run (default 200)"},
+    {"--trials", CLI_UINT, "N", O(trials), 1, 1000000, 0, NULL, NULL, 0,
+     "trials per cycle (default 5000)"},
+    {"--out", CLI_STRING, "DIR", O(out), 0, 1000, 0, NULL, NULL, 0,
+     "the run folder (default runs/<preset>-s<seed>)"},
+    {"--resume", CLI_FLAG, NULL, O(resume), 0, 0, 0, NULL, NULL, 0,
+     "continue from DIR/checkpoint.bin up to --cycles"},
+    {"--force", CLI_FLAG, NULL, O(force), 0, 0, 0, NULL, NULL, 0, "replace an existing run"},
+    {"--checkpoint-every", CLI_UINT, "N", O(every), 1, 100000, 0, NULL, NULL, 0,
+     "cycles between checkpoints (default 5)"},
+    {"--size", CLI_UINT, "CELLS", O(size), 64, RLARM_CMAC_CAPACITY, 0, NULL, NULL, 0,
+     "hash into CELLS cells, a power of two (default: direct, no hashing)"},
+    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, 4096, 0, NULL, NULL, 0,
+     "the scenario file (default: the built-in scenario)"},
+    {"--model", CLI_ENUM, NULL, O(model), 0, 0, 0, arm_model_name, NULL, 0,
+     "dynamics (default: the scenario's, paper)"},
+    {"--sigma-min", CLI_DOUBLE, "NM", O(sigma_min), 0.01, 100, 0, NULL, NULL, 0,
+     "lower bound of the exploration sigma (default: the preset's)"},
+    {"--sigma-max", CLI_DOUBLE, "NM", O(sigma_max), 0.01, 100, 0, NULL, NULL, 0,
+     "upper bound of the exploration sigma (default: the preset's)"},
+    {"--literal", CLI_FLAG, NULL, O(literal), 0, 0, 0, NULL, NULL, 0,
+     "drop the mu and sigma bounds: the paper as printed (it diverges)"},
+};
+#undef O
+
+const cli_cmd_t cli_train = {
+    CMD, "train a preset (case1, case2) and write log, checkpoints, tables",
+    "Trains from scratch (or from DIR/checkpoint.bin with --resume) and writes\n"
+    "DIR/log.csv as it goes, DIR/checkpoint.bin every few cycles and DIR/tables.bin\n"
+    "at the end. An existing run is only replaced with --force.",
+    train_opts, sizeof train_opts / sizeof train_opts[0], cmd_train};
 
 /* The run's whole state: options, scenario, trainer and where it writes. */
 typedef struct {
@@ -129,7 +100,7 @@ static int set_paths(run_t *r)
     if (r->o.out)
         snprintf(r->dir, sizeof r->dir, "%s", r->o.out);
     else
-        snprintf(r->dir, sizeof r->dir, "runs/%s-s%ld", r->o.preset, r->o.seed);
+        snprintf(r->dir, sizeof r->dir, "runs/%s-s%ld", presets[r->o.preset], r->o.seed);
     snprintf(r->log_path, sizeof r->log_path, "%s/log.csv", r->dir);
     snprintf(r->ckpt_path, sizeof r->ckpt_path, "%s/checkpoint.bin", r->dir);
     snprintf(r->tables_path, sizeof r->tables_path, "%s/tables.bin", r->dir);
@@ -198,9 +169,9 @@ static void remove_stale_temps(const char *dir)
 
 static int setup_new(run_t *r)
 {
-    if (preset_get(r->o.preset, &r->scn, (uint32_t)r->o.size, &r->preset) != 0)
-        return cli_error(CMD, "--size: %ld must be a power of two (64..%u) for hashing",
-                         r->o.size, RLARM_CMAC_CAPACITY), -1;
+    if (preset_get(presets[r->o.preset], &r->scn, r->o.size, &r->preset) != 0)
+        return cli_error(CMD, "--size: %u must be a power of two (64..%u) for hashing",
+                         (unsigned)r->o.size, RLARM_CMAC_CAPACITY);
     learner_params_t *p = &r->preset.params;
     if (r->o.sigma_min > 0)
         p->sigma_min = (float)r->o.sigma_min;
@@ -213,11 +184,11 @@ static int setup_new(run_t *r)
     }
     if (learner_params_check(p) != LEARNER_OK)
         return cli_error(CMD, "--sigma-min/--sigma-max: need sigma-min <= %g <= sigma-max",
-                         (double)p->sigma_init), -1;
+                         (double)p->sigma_init);
     struct stat sb;
     if (!r->o.force && stat(r->log_path, &sb) == 0)
         return cli_error(CMD, "%s exists: use --resume to continue it or --force to replace it",
-                         r->log_path), -1;
+                         r->log_path);
     trainer_init(&r->t, &r->scn, &r->preset, weights, (uint64_t)r->o.seed, 1);
     return 0;
 }
@@ -231,16 +202,16 @@ static int setup_resume(run_t *r, uint32_t *done)
     tbl_meta_t m;
     if (tbl_load(r->ckpt_path, &m, weights, sizeof weights / sizeof weights[0], err,
                  sizeof err) != 0)
-        return cli_error(CMD, "%s", err), -1;
+        return cli_error(CMD, "%s", err);
     if (m.kind != TBL_KIND_CHECKPOINT)
-        return cli_error(CMD, "%s: not a checkpoint (a tables file?)", r->ckpt_path), -1;
-    if (r->o.model && (uint32_t)r->scn.model != m.model)
+        return cli_error(CMD, "%s: not a checkpoint (a tables file?)", r->ckpt_path);
+    if (r->o.model >= 0 && (uint32_t)r->scn.model != m.model)
         return cli_error(CMD, "--model: the checkpoint was trained with the %s model",
-                         m.model ? "rigid" : "paper"), -1;
+                         arm_model_name[m.model]);
     r->scn.model = (arm_model_t)m.model;
     if (m.scenario_hash != (uint32_t)scn_hash(&r->scn))
         return cli_error(CMD, "%s: made for another scenario (hash %08x, this one %08x)",
-                         r->ckpt_path, m.scenario_hash, (unsigned)scn_hash(&r->scn)), -1;
+                         r->ckpt_path, m.scenario_hash, (unsigned)scn_hash(&r->scn));
     memcpy(r->preset.name, m.preset, sizeof r->preset.name);
     r->preset.layout = m.layout;
     r->preset.params = m.params;
@@ -249,12 +220,12 @@ static int setup_resume(run_t *r, uint32_t *done)
     r->t.prng = m.prng;
     *done = m.cycles;
     /* == --cycles: the run was killed after its last checkpoint, before tables.bin */
-    if (m.cycles > (uint32_t)r->o.cycles)
+    if (m.cycles > r->o.cycles)
         return cli_error(CMD, "--cycles: the checkpoint already has %u cycles (allowed: at "
-                              "least that)", m.cycles), -1;
+                              "least that)", m.cycles);
     remove_stale_temps(r->dir);
     if (csv_log_truncate(r->log_path, m.cycles, err, sizeof err) != 0)
-        return cli_error(CMD, "%s", err), -1;
+        return cli_error(CMD, "%s", err);
     return 0;
 }
 
@@ -271,7 +242,7 @@ static int train_loop(run_t *r, uint32_t done, FILE *log)
         const double wall = clock_now_s() - c0;
         steps += s.steps;
         if (csv_log_row(log, c, &s, wall) != 0)
-            return cli_error(CMD, "%s: write failed", r->log_path), 1;
+            return cli_fail(CMD, 1, "%s: write failed", r->log_path);
         const double el = clock_now_s() - t0;
         progress_show("%s cycle %u/%u  successes %u  collisions %u  timeouts %u  %.2f Msteps/s",
                       r->preset.name, c, total, s.successes, s.obstacle_hits + s.limit_hits,
@@ -297,31 +268,33 @@ int cmd_train(int argc, char **argv)
     char err[512];
     uint32_t done = 0;
     memset(&r, 0, sizeof r);
-    if (parse(argc, argv, &r.o) != 0)
-        return EXIT_BADARG;
+    r.o = (train_opts_t){1, 1, 200, 5000, 5, 0, NULL, NULL, -1, -1, -1, 0, 0, 0};
+    const int prc = cli_parse(&cli_train, argc, argv, &r.o, NULL);
+    if (prc != 0)
+        return cli_exit(prc);
     scn_default(&r.scn);
     if (r.o.scenario && scn_load(&r.scn, r.o.scenario, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
-    if (r.o.model)
-        r.scn.model = strcmp(r.o.model, "rigid") ? ARM_MODEL_PAPER : ARM_MODEL_RIGID;
+    if (r.o.model >= 0)
+        r.scn.model = (arm_model_t)r.o.model;
     if (scn_validate(&r.scn, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
     set_paths(&r);
     if (r.o.resume ? setup_resume(&r, &done) : setup_new(&r))
         return EXIT_BADARG;
-    if (done == (uint32_t)r.o.cycles) /* all trained: the tables are the checkpoint's state */
+    if (done == r.o.cycles) /* all trained: the tables are the checkpoint's state */
         return save(&r, r.tables_path, TBL_KIND_TABLES, done) ? 1 : 0;
     if (make_dirs(r.dir) != 0)
-        return cli_error(CMD, "%s: cannot create: %s", r.dir, strerror(errno)), 1;
+        return cli_fail(CMD, 1, "%s: cannot create: %s", r.dir, strerror(errno));
     FILE *log = fopen(r.log_path, r.o.resume ? "a" : "w");
     if (!log)
-        return cli_error(CMD, "%s: cannot write: %s", r.log_path, strerror(errno)), 1;
+        return cli_fail(CMD, 1, "%s: cannot write: %s", r.log_path, strerror(errno));
     if (!r.o.resume)
         fputs(CSV_LOG_HEADER, log);
     signal(SIGINT, on_sigint);
     const int rc = train_loop(&r, done, log);
     signal(SIGINT, SIG_DFL);
     if (fclose(log) != 0 && rc == 0)
-        return cli_error(CMD, "%s: write failed", r.log_path), 1;
+        return cli_fail(CMD, 1, "%s: write failed", r.log_path);
     return rc;
 }

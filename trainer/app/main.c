@@ -1,4 +1,4 @@
-/* main.c - build/rlarm: dispatch to the subcommands. */
+/* main.c - build/rlarm: dispatch to the subcommands; `rlarm help`. */
 #include <stdio.h>
 #include <string.h>
 
@@ -6,31 +6,52 @@
 
 static void usage(FILE *f)
 {
-    fputs("usage: rlarm COMMAND [OPTIONS]   (rlarm COMMAND --help for each)\n"
-          "  simulate  integrate the free arm and print CSV\n"
-          "  train     train a preset (case1, case2) and write log, checkpoints, tables\n"
-          "  eval      evaluate trained tables from the fixed start set\n"
-          "  cspace    print the configuration-space map as CSV\n"
-          "  bench     measure training throughput\n"
-          "  pil       the firmware's controller in closed loop (host, or qemu: PIL)\n",
+    fputs("usage: rlarm COMMAND [OPTIONS]   (rlarm COMMAND --help for each)\n", f);
+    for (size_t i = 0; i < cli_n_cmds; i++)
+        fprintf(f, "  %-9s %s\n", cli_cmds[i]->name, cli_cmds[i]->summary);
+    fputs("  help      this list; help COMMAND: its options; help --markdown: the README's "
+          "command list\n",
           f);
+}
+
+static const cli_cmd_t *lookup(const char *name)
+{
+    for (size_t i = 0; i < cli_n_cmds; i++)
+        if (!strcmp(name, cli_cmds[i]->name))
+            return cli_cmds[i];
+    return NULL;
+}
+
+/* rlarm help [COMMAND | --markdown] */
+static int help(int argc, char **argv)
+{
+    if (argc < 3) {
+        usage(stdout);
+        return 0;
+    }
+    if (argc == 3 && !strcmp(argv[2], "--markdown")) {
+        cli_markdown(stdout);
+        return 0;
+    }
+    const cli_cmd_t *c = argc == 3 ? lookup(argv[2]) : NULL;
+    if (!c)
+        return cli_error("help", "'%s' is not a command (allowed: a command, or --markdown)",
+                         argv[2]);
+    cli_usage(stdout, c);
+    return 0;
 }
 
 int main(int argc, char **argv)
 {
-    static const struct {
-        const char *name;
-        int (*run)(int, char **);
-    } cmds[] = {{"simulate", cmd_simulate}, {"train", cmd_train}, {"eval", cmd_eval},
-                {"cspace", cmd_cspace},     {"bench", cmd_bench},
-                {"pil", cmd_pil}};
-    if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        usage(argc < 2 ? stderr : stdout);
-        return argc < 2 ? EXIT_BADARG : 0;
+    if (argc < 2) {
+        usage(stderr);
+        return EXIT_BADARG;
     }
-    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
-        if (!strcmp(argv[1], cmds[i].name))
-            return cmds[i].run(argc - 1, argv + 1);
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help"))
+        return help(argc, argv);
+    const cli_cmd_t *c = lookup(argv[1]);
+    if (c)
+        return c->run(argc - 1, argv + 1);
     fprintf(stderr, "rlarm: unknown command '%s'\n", argv[1]);
     usage(stderr);
     return EXIT_BADARG;

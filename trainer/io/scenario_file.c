@@ -59,13 +59,12 @@ static int parse_numbers(char *text, int n, scn_field_t f, double *out, scn_fail
 
 static int set_model(scn_reader_t *r, const char *v, scn_fail_t *e)
 {
-    if (strcmp(v, "paper") == 0)
-        r->s.model = ARM_MODEL_PAPER;
-    else if (strcmp(v, "rigid") == 0)
-        r->s.model = ARM_MODEL_RIGID;
-    else
-        return scn_fail(e, SCN_F_MODEL, 0, "'%s' is not a model (allowed: paper, rigid)", v);
-    return 0;
+    for (int m = 0; m < ARM_MODEL_COUNT; m++)
+        if (strcmp(v, arm_model_name[m]) == 0) {
+            r->s.model = (arm_model_t)m;
+            return 0;
+        }
+    return scn_fail(e, SCN_F_MODEL, 0, "'%s' is not a model (allowed: paper, rigid)", v);
 }
 
 static int set_max_steps(scn_reader_t *r, const char *v, scn_fail_t *e)

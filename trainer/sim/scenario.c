@@ -1,7 +1,14 @@
 /* scenario.c - the default task of PAPER-NOTES (see scenario.h). */
 #include "sim/scenario.h"
 
+#include <stddef.h>
 #include <string.h>
+
+const char *const arm_model_name[ARM_MODEL_COUNT + 1] = {
+    [ARM_MODEL_PAPER] = "paper",
+    [ARM_MODEL_RIGID] = "rigid",
+    [ARM_MODEL_COUNT] = NULL,
+};
 
 void scn_default(scenario_t *s)
 {

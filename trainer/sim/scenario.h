@@ -12,7 +12,11 @@
 #define SCN_NO_SPEED_LIMIT 1000.0
 #define SCN_PI 3.14159265358979323846
 
-typedef enum { ARM_MODEL_PAPER = 0, ARM_MODEL_RIGID = 1 } arm_model_t;
+typedef enum { ARM_MODEL_PAPER = 0, ARM_MODEL_RIGID = 1, ARM_MODEL_COUNT } arm_model_t;
+
+/* The models' names, indexed by arm_model_t and NULL-terminated: the scenario
+ * file's and the options' one list. */
+extern const char *const arm_model_name[ARM_MODEL_COUNT + 1];
 
 /* Axis-aligned rectangle [x0, x1] x [y0, y1], metres, x0 < x1, y0 < y1. */
 typedef struct {
