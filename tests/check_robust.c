@@ -19,7 +19,10 @@
 #include <unistd.h>
 
 #include "app/cli.h"
+#include "rlarm_ctrl.h"
+#include "io/core_status.h"
 #include "io/crc32.h"
+#include "io/pil_link.h"
 #include "io/scenario_file.h"
 #include "io/tables.h"
 #include "sim/scenario.h"
@@ -139,7 +142,7 @@ static void refused(const unsigned char *p, size_t n, const char *want)
     memset(&m, 0x5a, sizeof m);
     memcpy(&before, &m, sizeof before); /* padding included */
     out_w[0] = 777.0f;
-    ck_assert_int_eq(tbl_parse(p, n, "f.bin", &m, out_w, CAP, err, sizeof err), -1);
+    ck_assert_int_lt(tbl_parse(p, n, "f.bin", &m, out_w, CAP, err, sizeof err), 0);
     ck_assert_mem_eq(&m, &before, sizeof m);
     ck_assert(out_w[0] == 777.0f);
     ck_assert_msg(strncmp(err, "f.bin: ", 7) == 0 && strchr(err, '\n') == NULL, "%s", err);
@@ -175,7 +178,7 @@ START_TEST(truncated_every_length)
         snprintf(path, sizeof path, "%s/cut.bin", dir);
         spit(path, good, n);
         char err[512];
-        ck_assert_int_eq(tbl_load(path, &m, out_w, CAP, err, sizeof err), -1);
+        ck_assert_int_lt(tbl_load(path, &m, out_w, CAP, err, sizeof err), 0);
     }
     robust_report("tables: %zu truncated lengths of a 64-cell file (every one), %u of a "
                   "20736-cell file (every header length, every 4099th after), %u via files: "
@@ -262,7 +265,7 @@ START_TEST(wrong_version_and_layout)
     tbl_meta_t m;
     char err[256];
     ck_assert_int_eq(tbl_parse(good, good_n, "f.bin", &m, out_w, 64u * RLARM_FUNCS - 1, err,
-                               sizeof err), -1);
+                               sizeof err), TBL_E_LAYOUT);
     ck_assert_ptr_nonnull(strstr(err, "capacity"));
     robust_report("tables: %zu wrong versions, kinds and layouts (joints, K, functions, size, "
                   "hashed, q, width, lo), 3 wrong weight counts: all refused, each by name",
@@ -300,7 +303,7 @@ START_TEST(non_finite_values)
     tbl_meta_t m;
     ck_assert_int_eq(tbl_load(path, &m, out_w, CAP, err, sizeof err), 0);
     out_w[17] = NAN;
-    ck_assert_int_eq(tbl_save(path, &m, out_w, err, sizeof err), -1);
+    ck_assert_int_eq(tbl_save(path, &m, out_w, err, sizeof err), TBL_E_VALUE);
     ck_assert_ptr_nonnull(strstr(err, "not finite"));
     ck_assert_uint_eq(slurp(path, work, sizeof work), good_n);
     ck_assert_mem_eq(work, good, good_n);
@@ -318,16 +321,16 @@ START_TEST(not_a_tables_file)
         refused((const unsigned char *)texts[k], strlen(texts[k]) + (k == 4 ? 9 : 0), NULL);
     /* a missing file, a folder, a file larger than any table */
     snprintf(path, sizeof path, "%s/missing.bin", dir);
-    ck_assert_int_eq(tbl_load(path, &m, out_w, CAP, err, sizeof err), -1);
+    ck_assert_int_eq(tbl_load(path, &m, out_w, CAP, err, sizeof err), TBL_E_IO);
     ck_assert_ptr_nonnull(strstr(err, "cannot open"));
-    ck_assert_int_eq(tbl_load(dir, &m, out_w, CAP, err, sizeof err), -1);
+    ck_assert_int_eq(tbl_load(dir, &m, out_w, CAP, err, sizeof err), TBL_E_IO);
     snprintf(path, sizeof path, "%s/huge.bin", dir);
     FILE *f = fopen(path, "wb");
     ck_assert_ptr_nonnull(f);
     ck_assert_int_eq(fseek(f, 4L << 20, SEEK_SET), 0);
     fputc(0, f);
     fclose(f);
-    ck_assert_int_eq(tbl_load(path, &m, out_w, CAP, err, sizeof err), -1);
+    ck_assert_int_eq(tbl_load(path, &m, out_w, CAP, err, sizeof err), TBL_E_LAYOUT);
     ck_assert_ptr_nonnull(strstr(err, "too large"));
     robust_report("tables: 8 non-tables inputs (text, wrong magic, missing, a folder, 4 MB): "
                   "all refused");
@@ -793,7 +796,8 @@ START_TEST(parser_every_kind)
         {{"ptest", "--n", "1", "--v", "0", NULL}, "--v: '0' is not 2 comma-separated numbers"},
         {{"ptest", "--n", "1", "--name", "abcde", NULL}, "--name: 'abcde' is not a name of 1 to 4"},
         {{"ptest", "--n", "1", "--name", "", NULL}, "--name: '' is not a name"},
-        {{"ptest", "--n", "1", "--choice", "blue", NULL}, "--choice: 'blue' is not one of red|green"},
+        {{"ptest", "--n", "1", "--choice", "blue", NULL},
+         "--choice: 'blue' is not one of red|green"},
         {{"ptest", "--n", "1", "--name", "-x", NULL}, "--name: missing value"},
         {{"ptest", "--n", "--flag", NULL}, "--n: missing value"},
         {{"ptest", "--n", "1", "--name", NULL}, "--name: missing value"},
@@ -887,6 +891,48 @@ START_TEST(readme_command_list)
 }
 END_TEST
 
+/* Every status of the trainer's libraries and of the core has its own name, which
+ * starts with the code's identifier; a code outside the list is "unknown". */
+START_TEST(status_names)
+{
+    static const struct {
+        const char *(*name)(int);
+        int last;            /* the most negative code */
+        const char *prefix;  /* of every name */
+    } fam[] = {
+        {tbl_strerror, TBL_E_SCENARIO, "TBL_"},
+        {pil_strerror, PIL_E_PROTOCOL, "PIL_"},
+        {cmac_status_name, CMAC_E_SIZE, "CMAC_"},
+        {learner_status_name, LEARNER_E_QUEUE, "LEARNER_"},
+        {ctrl_status_name, CTRL_E_LEARN, "CTRL_"},
+    };
+    for (size_t f = 0; f < sizeof fam / sizeof fam[0]; f++) {
+        for (int c = 0; c >= fam[f].last; c--) {
+            const char *n = fam[f].name(c);
+            ck_assert_msg(n && !strncmp(n, fam[f].prefix, strlen(fam[f].prefix)), "%s%d: '%s'",
+                          fam[f].prefix, c, n ? n : "(null)");
+            for (int d = 0; d > c; d--)
+                ck_assert_str_ne(n, fam[f].name(d));
+        }
+        ck_assert_ptr_nonnull(strstr(fam[f].name(fam[f].last - 1), "unknown"));
+        ck_assert_ptr_nonnull(strstr(fam[f].name(1), "unknown"));
+    }
+    ck_assert_ptr_nonnull(strstr(tbl_strerror(TBL_E_CRC), "TBL_E_CRC"));
+    ck_assert_ptr_nonnull(strstr(ctrl_status_name(CTRL_E_LAYOUT), "CTRL_E_LAYOUT"));
+    /* the CMAC's cause is kept in a tables file's layout error */
+    unsigned char *p = work;
+    memcpy(p, good, good_n);
+    put_u32(p + OFF_Q, 0); /* q[0] = 0 */
+    fix_crc(p, good_n);
+    tbl_meta_t m;
+    char err[512];
+    ck_assert_int_eq(tbl_parse(p, good_n, "f.bin", &m, out_w, CAP, err, sizeof err), TBL_E_LAYOUT);
+    ck_assert_msg(strstr(err, "CMAC_E_Q") != NULL, "%s", err);
+    p[100] ^= 1; /* a flipped bit behind the stored CRC */
+    ck_assert_int_eq(tbl_parse(p, good_n, "f.bin", &m, out_w, CAP, err, sizeof err), TBL_E_CRC);
+}
+END_TEST
+
 Suite *robust_suite(void)
 {
     Suite *s = suite_create("robust");
@@ -912,6 +958,7 @@ Suite *robust_suite(void)
     tcase_add_test(o, parser_every_kind);
     tcase_add_test(o, command_option_slips);
     tcase_add_test(o, readme_command_list);
+    tcase_add_test(o, status_names);
     suite_add_tcase(s, o);
     return s;
 }

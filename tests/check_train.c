@@ -203,7 +203,8 @@ START_TEST(tables_round_trip)
     fseek(f, 5000, SEEK_SET);
     fputc(c ^ 0x10, f);
     fclose(f);
-    ck_assert_int_eq(tbl_load(path, &back, wb, sizeof wb / sizeof wb[0], err, sizeof err), -1);
+    ck_assert_int_eq(tbl_load(path, &back, wb, sizeof wb / sizeof wb[0], err, sizeof err),
+                     TBL_E_CRC);
     ck_assert_ptr_nonnull(strstr(err, "CRC"));
 }
 END_TEST

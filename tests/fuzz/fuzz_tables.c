@@ -74,7 +74,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const int rc = (mode & 6u) == 6u ? load_via_file(p, n, &m, err, sizeof err)
                                      : tbl_parse(p, n, "fuzz", &m, w, CAP, err, sizeof err);
     if (rc != 0) {
-        check(rc == -1, "return code");
+        check(rc < 0 && strstr(tbl_strerror(rc), "TBL_E_") != NULL, "return code");
         /* bytewise: before is a memcpy, padding included */
         check(memcmp(&m, &before, sizeof m) == 0, /* NOLINT(bugprone-suspicious-memory-comparison) */
               "meta untouched on error");

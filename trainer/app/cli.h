@@ -32,9 +32,9 @@ typedef enum {
 typedef struct {
     const char *name;           /* "--seed" */
     cli_kind_t kind;            /* what the value is */
-    const char *value;          /* the value's name in the usage ("N", "FILE"); NULL for FLAG, ENUM */
+    const char *value;          /* the value's name in the usage ("N", "FILE"); NULL: FLAG, ENUM */
     size_t offset;              /* destination: offsetof(the command's options struct, field) */
-    double lo, hi;              /* INT, UINT, DOUBLE(S): allowed range; STRING: at most hi characters */
+    double lo, hi;              /* INT, UINT, DOUBLE(S): allowed range; STRING: at most hi chars */
     int count;                  /* DOUBLES: how many numbers */
     const char *const *choices; /* ENUM: the allowed values, NULL-terminated */
     const char *needs;          /* an option this one needs beside it, or NULL */

@@ -17,6 +17,7 @@
 
 #include "app/cli.h"
 #include "io/clock.h"
+#include "io/core_status.h"
 #include "io/pil_link.h"
 #include "io/tables.h"
 #include "learn/eval.h"
@@ -71,10 +72,11 @@ static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v
     uint32_t tf[3];
     trainer_input(s, x);
     const int rc = pil_link_step(&c->link, x, tf, line, sizeof line);
-    if (rc == -1)
-        return cli_fail(CMD, 3, "firmware did not answer at start %d step %d", c->start, c->step);
-    if (rc != 0)
-        return cli_fail(CMD, 3, "firmware said '%s' at start %d step %d", line, c->start, c->step);
+    if (rc == PIL_E_SILENT)
+        return cli_fail(CMD, 3, "start %d step %d: %s", c->start, c->step, pil_strerror(rc));
+    if (rc != PIL_OK)
+        return cli_fail(CMD, 3, "start %d step %d: %s: '%s'", c->start, c->step,
+                        pil_strerror(rc), line);
     if (c->step < c->max_steps) {
         const uint32_t *r =
             c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) * 3u;
@@ -194,8 +196,16 @@ int cmd_pil(int argc, char **argv)
     ctrl_limits_t lim;
     ctrl_limits_default(&lim);
     const int rc = ctrl_init(&ctx.ctrl, &tab, &lim);
+    if (rc == CTRL_E_LAYOUT) {
+        /* ctrl_init keeps only "layout": ask the CMAC itself for the cause */
+        cmac_layout_t L;
+        const int crc = cmac_layout_init(&L, tab.lo, tab.width, tab.q, tab.size);
+        return cli_error(CMD, "%s: ctrl_init refused the tables: %s: %s", tables,
+                         ctrl_status_name(rc), cmac_status_name(crc));
+    }
     if (rc != CTRL_OK)
-        return cli_error(CMD, "%s: ctrl_init refused the tables (%d)", tables, rc);
+        return cli_error(CMD, "%s: ctrl_init refused the tables: %s", tables,
+                         ctrl_status_name(rc));
 
     cspace_build(&map, &scn);
     const int n = eval_starts(&scn, &map, 0, 1ul, starts, EVAL_MAX_STARTS);
@@ -236,18 +246,20 @@ int cmd_pil(int argc, char **argv)
     }
 
     /* Processor in the loop. */
-    if (pil_link_start(&ctx.link, qemu, elf) != 0)
-        return cli_fail(CMD, 1, "cannot start %s", qemu);
+    const int src = pil_link_start(&ctx.link, qemu, elf);
+    if (src != PIL_OK)
+        return cli_fail(CMD, 1, "cannot start %s: %s", qemu, pil_strerror(src));
     char line[256];
     int bad = 0;
     uint32_t crc = 0;
     pil_banner_t bn;
     const int brc = pil_link_banner(&ctx.link, &bn, line, sizeof line);
-    if (brc == -1) {
-        cli_error(CMD, "%s: no banner from the firmware (is %s runnable?)", elf, qemu);
+    if (brc == PIL_E_SILENT) {
+        cli_error(CMD, "%s: no banner from the firmware (is %s runnable?): %s", elf, qemu,
+                  pil_strerror(brc));
         bad = 1;
-    } else if (brc != 0) {
-        cli_error(CMD, "%s: unexpected banner '%s'", elf, line);
+    } else if (brc != PIL_OK) {
+        cli_error(CMD, "%s: unexpected banner '%s': %s", elf, line, pil_strerror(brc));
         bad = 1;
     } else if (pil_file_crc(tables, &crc) != 0 || bn.crc != crc ||
                bn.layout_id != pil_layout_id(&meta.layout) || bn.format != tab.format ||
@@ -262,8 +274,9 @@ int cmd_pil(int argc, char **argv)
     const double t0 = clock_now_s();
     for (int i = 0; i < n && !bad; i++) {
         eval_result_t r;
-        if (pil_link_reset(&ctx.link) != 0) {
-            cli_error(CMD, "firmware did not reset at start %d", i);
+        const int rrc = pil_link_reset(&ctx.link);
+        if (rrc != PIL_OK) {
+            cli_error(CMD, "firmware did not reset at start %d: %s", i, pil_strerror(rrc));
             bad = 1;
             break;
         }

@@ -13,6 +13,7 @@
 #include "app/cli.h"
 #include "app/progress.h"
 #include "io/clock.h"
+#include "io/core_status.h"
 #include "io/csv.h"
 #include "io/scenario_file.h"
 #include "io/tables.h"
@@ -182,9 +183,10 @@ static int setup_new(run_t *r)
         p->sigma_min = -(float)INFINITY;
         p->sigma_max = (float)INFINITY;
     }
-    if (learner_params_check(p) != LEARNER_OK)
-        return cli_error(CMD, "--sigma-min/--sigma-max: need sigma-min <= %g <= sigma-max",
-                         (double)p->sigma_init);
+    const int prc = learner_params_check(p);
+    if (prc != LEARNER_OK)
+        return cli_error(CMD, "--sigma-min/--sigma-max: need sigma-min <= %g <= sigma-max: %s",
+                         (double)p->sigma_init, learner_status_name(prc));
     struct stat sb;
     if (!r->o.force && stat(r->log_path, &sb) == 0)
         return cli_error(CMD, "%s exists: use --resume to continue it or --force to replace it",

@@ -14,6 +14,18 @@
 #include "io/clock.h"
 #include "io/crc32.h"
 
+const char *pil_strerror(int status)
+{
+    static const char *const name[] = {
+        [-PIL_OK] = "PIL_OK",
+        [-PIL_E_START] = "PIL_E_START (no pipes or no process for qemu)",
+        [-PIL_E_SILENT] = "PIL_E_SILENT (the firmware said nothing in time, or stopped)",
+        [-PIL_E_PROTOCOL] = "PIL_E_PROTOCOL (the firmware's line is not the expected answer)",
+    };
+    const int k = -status;
+    return k >= 0 && k < (int)(sizeof name / sizeof name[0]) ? name[k] : "unknown status";
+}
+
 uint32_t pil_f2u(float f)
 {
     uint32_t u;
@@ -112,10 +124,10 @@ int pil_link_start(pil_link_t *l, const char *qemu, const char *elf)
     l->have = 0;
     l->wait_s = 0.0;
     if (pipe(in) != 0 || pipe(out) != 0)
-        return -1;
+        return PIL_E_START;
     const pid_t pid = fork();
     if (pid < 0)
-        return -1;
+        return PIL_E_START;
     if (pid == 0) {
         dup2(in[0], 0);
         dup2(out[1], 1);
@@ -141,9 +153,9 @@ int pil_link_banner(pil_link_t *l, pil_banner_t *b, char *line, size_t cap)
     static const char *const keys[4] = {"fmt=", "layout=", "crc=", "size="};
     uint32_t bn[4];
     if (fw_line(l, line, cap) != 0)
-        return -1;
+        return PIL_E_SILENT;
     if (parse_hex_fields(line, "RLARM-PIL 1", keys, 4, bn) != 0)
-        return -2;
+        return PIL_E_PROTOCOL;
     b->format = bn[0];
     b->layout_id = bn[1];
     b->crc = bn[2];
@@ -154,9 +166,9 @@ int pil_link_banner(pil_link_t *l, pil_banner_t *b, char *line, size_t cap)
 int pil_link_reset(pil_link_t *l)
 {
     char line[64];
-    if (fw_send(l, "R\n") != 0 || fw_line(l, line, sizeof line) != 0 || strcmp(line, "OK") != 0)
-        return -1;
-    return 0;
+    if (fw_send(l, "R\n") != 0 || fw_line(l, line, sizeof line) != 0)
+        return PIL_E_SILENT;
+    return strcmp(line, "OK") != 0 ? PIL_E_PROTOCOL : PIL_OK;
 }
 
 int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], char *line,
@@ -167,8 +179,8 @@ int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], ch
     snprintf(out, sizeof out, "S %08x %08x %08x %08x\n", (unsigned)pil_f2u(x[0]),
              (unsigned)pil_f2u(x[1]), (unsigned)pil_f2u(x[2]), (unsigned)pil_f2u(x[3]));
     if (fw_send(l, out) != 0 || fw_line(l, line, cap) != 0)
-        return -1;
-    return parse_hex_fields(line, "T", bare, 3, tf) != 0 ? -2 : 0;
+        return PIL_E_SILENT;
+    return parse_hex_fields(line, "T", bare, 3, tf) != 0 ? PIL_E_PROTOCOL : PIL_OK;
 }
 
 int pil_link_stop(pil_link_t *l)

@@ -19,6 +19,17 @@
 
 #define PIL_TIMEOUT_MS 20000 /* longest wait for one line from the firmware */
 
+/* Status of the functions below. */
+typedef enum {
+    PIL_OK = 0,
+    PIL_E_START = -1,    /* no pipes or no process for qemu */
+    PIL_E_SILENT = -2,   /* no line within PIL_TIMEOUT_MS, the end of the stream, or overlong */
+    PIL_E_PROTOCOL = -3  /* a line that is not the answer the protocol expects */
+} pil_status_t;
+
+/* The name and meaning of a status ("PIL_E_SILENT (...)"). */
+const char *pil_strerror(int status);
+
 typedef struct {
     pid_t pid;          /* qemu */
     int to_fw, from_fw; /* pipes to and from qemu */
@@ -32,19 +43,19 @@ typedef struct {
     uint32_t format, layout_id, crc, size; /* ctrl table format, pil_layout_id, file CRC, cells */
 } pil_banner_t;
 
-/* Start qemu on image elf (SIGPIPE ignored from here on). 0, or -1. */
+/* Start qemu on image elf (SIGPIPE ignored from here on). PIL_OK or PIL_E_START. */
 int pil_link_start(pil_link_t *l, const char *qemu, const char *elf);
 
-/* Read the banner into b; the line read is left in line (cap bytes). 0, -1 when no
- * line came (timeout, EOF), -2 when the line is not a banner. */
+/* Read the banner into b; the line read is left in line (cap bytes). PIL_OK,
+ * PIL_E_SILENT, or PIL_E_PROTOCOL when the line is not a banner. */
 int pil_link_banner(pil_link_t *l, pil_banner_t *b, char *line, size_t cap);
 
-/* "R" -> "OK". 0, or -1. */
+/* "R" -> "OK". PIL_OK, PIL_E_SILENT or PIL_E_PROTOCOL. */
 int pil_link_reset(pil_link_t *l);
 
 /* One control step: send the inputs x, receive tf = {tau0 bits, tau1 bits, flags}.
- * The line received is left in line (cap bytes). 0, -1 when no answer came, -2 when
- * the answer is not a "T" line. */
+ * The line received is left in line (cap bytes). PIL_OK, PIL_E_SILENT, or
+ * PIL_E_PROTOCOL when the answer is not a "T" line. */
 int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], char *line,
                   size_t cap);
 

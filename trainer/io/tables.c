@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "io/core_status.h"
 #include "io/crc32.h"
 #include "io/scenario_file.h"
 
@@ -113,10 +114,27 @@ static void put_header(buf_t *b, const tbl_meta_t *m)
     put_u32(b, m->prng.has_spare);
 }
 
-static int fail(char *err, size_t errlen, const char *path, const char *what)
+const char *tbl_strerror(int status)
+{
+    static const char *const name[] = {
+        [-TBL_OK] = "TBL_OK",
+        [-TBL_E_IO] = "TBL_E_IO (cannot open, read, write or rename the file)",
+        [-TBL_E_NOMEM] = "TBL_E_NOMEM (out of memory)",
+        [-TBL_E_FORMAT] = "TBL_E_FORMAT (not a tables file of this version, or truncated)",
+        [-TBL_E_CRC] = "TBL_E_CRC (CRC-32 mismatch: corrupted)",
+        [-TBL_E_LAYOUT] = "TBL_E_LAYOUT (joints, K, functions, CMAC layout or size not this "
+                          "build's)",
+        [-TBL_E_VALUE] = "TBL_E_VALUE (a weight or header number out of range)",
+        [-TBL_E_SCENARIO] = "TBL_E_SCENARIO (the scenario file is bad or not the tables')",
+    };
+    const int k = -status;
+    return k >= 0 && k < (int)(sizeof name / sizeof name[0]) ? name[k] : "unknown status";
+}
+
+static int fail(char *err, size_t errlen, tbl_status_t code, const char *path, const char *what)
 {
     snprintf(err, errlen, "%s: %s", path, what);
-    return -1;
+    return code;
 }
 
 /* Write all n bytes to fd. */
@@ -169,12 +187,12 @@ int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err
     if (bad < nw) {
         snprintf(err, errlen, "%s: weight %zu (cell %zu, function %zu) is not finite: the "
                  "learner diverged; not written", path, bad, bad / RLARM_FUNCS, bad % RLARM_FUNCS);
-        return -1;
+        return TBL_E_VALUE;
     }
     buf_t b = {NULL, 0, header_bytes() + 4 * nw + 4, 0};
     b.p = malloc(b.cap);
     if (!b.p)
-        return fail(err, errlen, path, "out of memory");
+        return fail(err, errlen, TBL_E_NOMEM, path, "out of memory");
     put_header(&b, meta);
     for (size_t i = 0; i < nw; i++)
         put_f32(&b, w[i]);
@@ -184,7 +202,7 @@ int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err
     char tmp[4096];
     if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
         free(b.p);
-        return fail(err, errlen, path, "path too long");
+        return fail(err, errlen, TBL_E_IO, path, "path too long");
     }
     const int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     int rc = fd < 0 ? -1 : write_all(fd, b.p, b.n);
@@ -202,7 +220,7 @@ int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err
         if (fd >= 0)
             unlink(tmp);
         snprintf(err, errlen, "%s: cannot write: %s", path, strerror(e));
-        return -1;
+        return TBL_E_IO;
     }
     return 0;
 }
@@ -221,7 +239,7 @@ static int read_file(const char *path, buf_t *b, char *err, size_t errlen)
     FILE *f = fopen(path, "rb");
     if (!f) {
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
-        return -1;
+        return TBL_E_IO;
     }
     const size_t cap = max_file_bytes() + 1;
     unsigned char *p = malloc(cap);
@@ -230,7 +248,7 @@ static int read_file(const char *path, buf_t *b, char *err, size_t errlen)
     fclose(f);
     if (!p || bad || n == cap) {
         free(p);
-        return fail(err, errlen, path,
+        return fail(err, errlen, !p ? TBL_E_NOMEM : bad ? TBL_E_IO : TBL_E_LAYOUT, path,
                     !p ? "out of memory" : bad ? "read error" : "file too large for this build");
     }
     b->p = p;
@@ -244,26 +262,27 @@ static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, si
 {
     char msg[160];
     if (b->cap < 8 || memcmp(b->p, TBL_MAGIC, 8) != 0)
-        return fail(err, errlen, path, "not an rlarm tables file (bad magic)");
+        return fail(err, errlen, TBL_E_FORMAT, path, "not an rlarm tables file (bad magic)");
     b->n = 8;
     const uint32_t version = get_u32(b);
     if (version != TBL_VERSION) {
         snprintf(msg, sizeof msg, "format version %u, this build reads version %u", version,
                  TBL_VERSION);
-        return fail(err, errlen, path, msg);
+        return fail(err, errlen, TBL_E_FORMAT, path, msg);
     }
     m->kind = get_u32(b);
     const uint32_t joints = get_u32(b), k = get_u32(b), funcs = get_u32(b);
     if (b->bad)
-        return fail(err, errlen, path, "truncated header");
+        return fail(err, errlen, TBL_E_FORMAT, path, "truncated header");
     if (joints != RLARM_JOINTS || k != RLARM_CMAC_K || funcs != RLARM_FUNCS) {
         snprintf(msg, sizeof msg,
                  "made for %u joints, K = %u, %u functions; this build has %d, %d, %d", joints,
                  k, funcs, RLARM_JOINTS, RLARM_CMAC_K, RLARM_FUNCS);
-        return fail(err, errlen, path, msg);
+        return fail(err, errlen, TBL_E_LAYOUT, path, msg);
     }
     if (m->kind != TBL_KIND_TABLES && m->kind != TBL_KIND_CHECKPOINT)
-        return fail(err, errlen, path, "unknown kind (allowed: 0 tables, 1 checkpoint)");
+        return fail(err, errlen, TBL_E_FORMAT, path,
+                    "unknown kind (allowed: 0 tables, 1 checkpoint)");
     const uint32_t size = get_u32(b), hashed = get_u32(b);
     float lo[RLARM_INPUTS], width[RLARM_INPUTS];
     uint32_t q[RLARM_INPUTS];
@@ -274,12 +293,17 @@ static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, si
     for (int i = 0; i < RLARM_INPUTS; i++)
         q[i] = get_u32(b);
     if (b->bad)
-        return fail(err, errlen, path, "truncated header");
-    if (cmac_layout_init(&m->layout, lo, width, q, size) != CMAC_OK ||
-        m->layout.hashed != hashed)
-        return fail(err, errlen, path, "invalid CMAC layout");
+        return fail(err, errlen, TBL_E_FORMAT, path, "truncated header");
+    const int lrc = cmac_layout_init(&m->layout, lo, width, q, size);
+    if (lrc != CMAC_OK) {
+        snprintf(msg, sizeof msg, "invalid CMAC layout: %s", cmac_status_name(lrc));
+        return fail(err, errlen, TBL_E_LAYOUT, path, msg);
+    }
+    if (m->layout.hashed != hashed)
+        return fail(err, errlen, TBL_E_LAYOUT, path,
+                    "invalid CMAC layout: the hashed flag disagrees with the size");
     if (b->n + 16 > b->cap)
-        return fail(err, errlen, path, "truncated header");
+        return fail(err, errlen, TBL_E_FORMAT, path, "truncated header");
     memcpy(m->preset, b->p + b->n, 16);
     m->preset[15] = '\0';
     b->n += 16;
@@ -300,14 +324,18 @@ static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, si
     m->prng.spare = get_f32(b);
     m->prng.has_spare = get_u32(b);
     if (b->bad)
-        return fail(err, errlen, path, "truncated header");
-    if (learner_params_check(p) != LEARNER_OK)
-        return fail(err, errlen, path, "invalid learning parameters");
+        return fail(err, errlen, TBL_E_FORMAT, path, "truncated header");
+    const int prc = learner_params_check(p);
+    if (prc != LEARNER_OK) {
+        snprintf(msg, sizeof msg, "invalid learning parameters: %s", learner_status_name(prc));
+        return fail(err, errlen, TBL_E_VALUE, path, msg);
+    }
     if ((m->prng.inc & 1u) == 0 || m->prng.has_spare > 1u || !isfinite(m->prng.spare) ||
         m->model > 1u)
-        return fail(err, errlen, path, "invalid generator state or model");
+        return fail(err, errlen, TBL_E_VALUE, path, "invalid generator state or model");
     if (!(m->dt > 0.0f && isfinite(m->dt)) || !(m->torque_max > 0.0f && isfinite(m->torque_max)))
-        return fail(err, errlen, path, "invalid dt or torque_max (allowed: finite, > 0)");
+        return fail(err, errlen, TBL_E_VALUE, path,
+                    "invalid dt or torque_max (allowed: finite, > 0)");
     return 0;
 }
 
@@ -322,25 +350,26 @@ int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, 
     /* The CRC first: a file that fails it is reported as corrupted, whatever it says. */
     if (b.cap < header_bytes() + 4) {
         if (b.cap >= 8 && memcmp(b.p, TBL_MAGIC, 8) != 0)
-            return fail(err, errlen, name, "not an rlarm tables file (bad magic)");
+            return fail(err, errlen, TBL_E_FORMAT, name, "not an rlarm tables file (bad magic)");
         snprintf(msg, sizeof msg, "truncated: %zu bytes, shorter than a header (%zu)", b.cap,
                  header_bytes() + 4);
-        return fail(err, errlen, name, msg);
+        return fail(err, errlen, TBL_E_FORMAT, name, msg);
     }
     if (crc32_ieee(0, b.p, b.cap - 4) !=
         ((uint32_t)b.p[b.cap - 4] | (uint32_t)b.p[b.cap - 3] << 8 |
          (uint32_t)b.p[b.cap - 2] << 16 | (uint32_t)b.p[b.cap - 1] << 24)) {
         if (memcmp(b.p, TBL_MAGIC, 8) != 0)
-            return fail(err, errlen, name, "not an rlarm tables file (bad magic)");
-        return fail(err, errlen, name, "CRC-32 mismatch: truncated or corrupted");
+            return fail(err, errlen, TBL_E_FORMAT, name, "not an rlarm tables file (bad magic)");
+        return fail(err, errlen, TBL_E_CRC, name, "CRC-32 mismatch: truncated or corrupted");
     }
-    if (parse_header(&b, &m, name, err, errlen) != 0)
-        return -1;
+    const int hrc = parse_header(&b, &m, name, err, errlen);
+    if (hrc != 0)
+        return hrc;
     const size_t nw = (size_t)m.layout.size * RLARM_FUNCS;
     if (b.n + 4 * nw + 4 != b.cap)
-        return fail(err, errlen, name, "weights do not match the layout's size");
+        return fail(err, errlen, TBL_E_FORMAT, name, "weights do not match the layout's size");
     if (nw > cap)
-        return fail(err, errlen, name, "table larger than this build's capacity");
+        return fail(err, errlen, TBL_E_LAYOUT, name, "table larger than this build's capacity");
     /* Every weight finite before any is copied: a bad file never half-loads. A NaN
      * or an infinity cannot come from a sane trainer (tbl_save refuses them). */
     for (size_t i = 0; i < nw; i++) {
@@ -348,7 +377,7 @@ int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, 
         if (!isfinite(f)) {
             snprintf(msg, sizeof msg, "weight %zu (cell %zu, function %zu) is not finite", i,
                      i / RLARM_FUNCS, i % RLARM_FUNCS);
-            return fail(err, errlen, name, msg);
+            return fail(err, errlen, TBL_E_VALUE, name, msg);
         }
     }
     b.n -= 4 * nw;
@@ -361,8 +390,9 @@ int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, 
 int tbl_load(const char *path, tbl_meta_t *meta, float *w, size_t cap, char *err, size_t errlen)
 {
     buf_t b;
-    if (read_file(path, &b, err, errlen) != 0)
-        return -1;
+    const int frc = read_file(path, &b, err, errlen);
+    if (frc != 0)
+        return frc;
     const int rc = tbl_parse(b.p, b.cap, path, meta, w, cap, err, errlen);
     free(b.p);
     return rc;
@@ -373,13 +403,13 @@ int tbl_open(const char *tables, const char *scn_path, scenario_t *scn, tbl_meta
 {
     scn_default(scn);
     if (scn_path && scn_load(scn, scn_path, err, errlen) != 0)
-        return -1;
-    if (tbl_load(tables, meta, w, cap, err, errlen) != 0)
-        return -1;
+        return TBL_E_SCENARIO;
+    const int rc = tbl_load(tables, meta, w, cap, err, errlen);
+    if (rc != 0)
+        return rc;
     scn->model = (arm_model_t)meta->model;
-    if (meta->scenario_hash != (uint32_t)scn_hash(scn)) {
-        snprintf(err, errlen, "%s: trained for another scenario (pass its --scenario)", tables);
-        return -1;
-    }
+    if (meta->scenario_hash != (uint32_t)scn_hash(scn))
+        return fail(err, errlen, TBL_E_SCENARIO, tables,
+                    "trained for another scenario (pass its --scenario)");
     return 0;
 }

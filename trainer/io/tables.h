@@ -60,17 +60,33 @@ typedef struct {
     prng_t prng;                   /* generator after the last cycle */
 } tbl_meta_t;
 
+/* Status of the functions below: 0, or the first thing found wrong. */
+typedef enum {
+    TBL_OK = 0,
+    TBL_E_IO = -1,       /* cannot open, read, write or rename the file */
+    TBL_E_NOMEM = -2,    /* out of memory */
+    TBL_E_FORMAT = -3,   /* not a tables file of this version, or truncated */
+    TBL_E_CRC = -4,      /* CRC-32 mismatch: corrupted */
+    TBL_E_LAYOUT = -5,   /* joints, K, functions, CMAC layout or size not this build's */
+    TBL_E_VALUE = -6,    /* a weight or header number out of range (NaN, infinite, ...) */
+    TBL_E_SCENARIO = -7  /* tbl_open: the scenario file is bad or not the tables' */
+} tbl_status_t;
+
+/* The name and meaning of a status ("TBL_E_CRC (...)"). */
+const char *tbl_strerror(int status);
+
 /* Write meta and the weights w (layout.size * RLARM_FUNCS floats) to path atomically:
  * a temporary file in the same folder, flushed and fsync'ed, then renamed over path.
  * Non-finite weights (a diverged learner) are refused: nothing is written.
- * 0, or -1 with a message in err. */
+ * 0, or a TBL_E_* status with a message in err. */
 int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err, size_t errlen);
 
 /* Read path into meta and w (room for cap floats). Checks magic, version, joints,
  * K, functions, the layout, sizes and the CRC before anything is used; a
  * truncated, corrupted, wrong-version or wrong-layout file is an error, never a
  * partial load (w is written only after every check passed). A file longer than the
- * largest this build can load is refused without reading it all. 0, or -1 with a message. */
+ * largest this build can load is refused without reading it all. 0, or a TBL_E_* status
+ * with a message. */
 int tbl_load(const char *path, tbl_meta_t *meta, float *w, size_t cap, char *err, size_t errlen);
 
 /* tbl_load on the len bytes at data (a whole file in memory; name is what the
@@ -81,7 +97,7 @@ int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, 
 
 /* Open trained tables for use: the scenario (scn_default, or the file scn_path when
  * not NULL) takes the tables' model and must be the scenario they were trained for
- * (scn_hash). 0, or -1 with a message in err. */
+ * (scn_hash). 0, or a TBL_E_* status with a message in err. */
 int tbl_open(const char *tables, const char *scn_path, scenario_t *scn, tbl_meta_t *meta,
              float *w, size_t cap, char *err, size_t errlen);
 
