@@ -10,6 +10,7 @@
  * the host integrates. Start by start, outcome, steps and every torque's bits must
  * equal the host reference's; any difference fails the command (exit 1).
  */
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,7 @@
 #include "app/cli.h"
 #include "app/pil_learn.h"
 #include "io/clock.h"
+#include "io/core_status.h"
 #include "io/ctab.h"
 #include "io/pil_link.h"
 #include "io/scenario_file.h"
@@ -26,21 +28,6 @@
 #include "rlarm_ctrl.h"
 
 #define CMD "pil"
-
-static void usage(void)
-{
-    puts("usage: rlarm pil [--tables FILE] [--format f32|i16] [--firmware ELF] [--qemu PATH]\n"
-         "                 [--csv] [--scenario FILE] [--learn N [--adapt FILE]]\n"
-         "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with FILE's tables\n"
-         "(default runs/last/tables.bin) in float32 or int16 from the fixed start set, on\n"
-         "the host. With --firmware, also runs ELF under qemu-system-arm -M mps2-an386 in\n"
-         "closed loop and requires the same outcome, steps and torque bits at every start.\n"
-         "--csv prints one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts\n"
-         "(flash_bytes: the mu1 and mu2 tables).\n"
-         "--learn N: instead, N trials of on-line learning (ctrl_learn_step) from the tables,\n"
-         "on the host and, with --firmware (a learn image), under qemu, torques and weights\n"
-         "compared; --adapt FILE: the scenario the arm learns on (default: the tables').");
-}
 
 static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
 static eval_start_t starts[EVAL_MAX_STARTS];
@@ -86,10 +73,11 @@ static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v
     uint32_t tf[3];
     trainer_input(s, x);
     const int rc = pil_link_step(&c->link, x, tf, line, sizeof line);
-    if (rc == -1)
-        return cli_error(CMD, "firmware did not answer at start %d step %d", c->start, c->step), 3;
-    if (rc != 0)
-        return cli_error(CMD, "firmware said '%s' at start %d step %d", line, c->start, c->step), 3;
+    if (rc == PIL_E_SILENT)
+        return cli_fail(CMD, 3, "start %d step %d: %s", c->start, c->step, pil_strerror(rc));
+    if (rc != PIL_OK)
+        return cli_fail(CMD, 3, "start %d step %d: %s: '%s'", c->start, c->step,
+                        pil_strerror(rc), line);
     if (c->step < c->max_steps) {
         const uint32_t *r =
             c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) * 3u;
@@ -129,42 +117,59 @@ static void count(const eval_result_t *r, int n, counts_t *c)
     }
 }
 
+/* Options as parsed. */
+typedef struct {
+    const char *tables, *elf, *qemu, *scenario; /* --tables, --firmware, --qemu, --scenario */
+    int format;                                 /* --format: index in formats[] */
+    int csv;                                    /* --csv */
+    uint32_t learn;                             /* --learn: trials of on-line learning, or 0 */
+    const char *adapt;                          /* --adapt: the scenario the arm learns on */
+} pil_opts_t;
+
+/* Table formats, in the order of CTRL_FMT_F32, CTRL_FMT_I16. */
+static const char *const formats[] = {"f32", "i16", NULL};
+
+#define O(f) offsetof(pil_opts_t, f)
+static const cli_opt_t pil_opts[] = {
+    {"--tables", CLI_STRING, "FILE", O(tables), 0, 4096, 0, NULL, NULL, 0,
+     "trained tables (default runs/last/tables.bin)"},
+    {"--format", CLI_ENUM, NULL, O(format), 0, 0, 0, formats, NULL, 0,
+     "the controller's tables: float32 or int16 quantized (default f32)"},
+    {"--firmware", CLI_STRING, "ELF", O(elf), 0, 4096, 0, NULL, NULL, 0,
+     "also run ELF under qemu in closed loop: processor in the loop"},
+    {"--qemu", CLI_STRING, "PATH", O(qemu), 0, 4096, 0, NULL, NULL, 0,
+     "the qemu to run (default qemu-system-arm)"},
+    {"--csv", CLI_FLAG, NULL, O(csv), 0, 0, 0, NULL, NULL, 0,
+     "print one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts"},
+    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, 4096, 0, NULL, NULL, 0,
+     "the scenario the tables were trained for (default: the built-in one)"},
+    {"--learn", CLI_UINT, "N", O(learn), 1, 1000000, 0, NULL, NULL, 0,
+     "instead: N trials of on-line learning from the tables (host; with --firmware a learn image)"},
+    {"--adapt", CLI_STRING, "FILE", O(adapt), 0, 4096, 0, NULL, "--learn", 0,
+     "the scenario the arm learns on with --learn (default: the tables' own)"},
+};
+#undef O
+
+const cli_cmd_t cli_pil = {
+    CMD, "the firmware's controller in closed loop (host, or qemu: PIL)",
+    "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with the tables in\n"
+    "float32 or int16 from the fixed start set, on the host. With --firmware, also runs\n"
+    "ELF under qemu-system-arm -M mps2-an386 in closed loop and requires the same\n"
+    "outcome, steps and torque bits at every start. --csv's flash_bytes: the mu1 and mu2\n"
+    "tables. --learn N runs ctrl_learn_step over N trials instead (rlarm_ctrl.h), from\n"
+    "random starts, printing the outcomes per 100 trials; with --firmware (a learn image)\n"
+    "every torque and the final weights must equal the host's.",
+    pil_opts, sizeof pil_opts / sizeof pil_opts[0], cmd_pil};
+
 int cmd_pil(int argc, char **argv)
 {
-    const char *tables = "runs/last/tables.bin", *format = "f32", *elf = NULL;
-    const char *qemu = "qemu-system-arm", *scn_path = NULL, *adapt = NULL;
-    int csv = 0;
-    long learn = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i], *v = NULL;
-        if (!strcmp(a, "--help")) {
-            usage();
-            return 0;
-        } else if (!strcmp(a, "--csv")) {
-            csv = 1;
-        } else if (!(v = cli_value(CMD, argc, argv, &i))) {
-            return EXIT_BADARG;
-        } else if (!strcmp(a, "--tables")) {
-            tables = v;
-        } else if (!strcmp(a, "--format")) {
-            if (strcmp(v, "f32") != 0 && strcmp(v, "i16") != 0)
-                return cli_error(CMD, "--format: '%s' is not f32 or i16", v);
-            format = v;
-        } else if (!strcmp(a, "--firmware")) {
-            elf = v;
-        } else if (!strcmp(a, "--qemu")) {
-            qemu = v;
-        } else if (!strcmp(a, "--scenario")) {
-            scn_path = v;
-        } else if (!strcmp(a, "--learn")) {
-            if (cli_long(CMD, "--learn", v, 1, 1000000, &learn))
-                return EXIT_BADARG;
-        } else if (!strcmp(a, "--adapt")) {
-            adapt = v;
-        } else {
-            return cli_error(CMD, "unknown option '%s' (see --help)", a);
-        }
-    }
+    pil_opts_t o = {"runs/last/tables.bin", NULL, "qemu-system-arm", NULL, 0, 0, 0, NULL};
+    const int prc = cli_parse(&cli_pil, argc, argv, &o, NULL);
+    if (prc != 0)
+        return cli_exit(prc);
+    const char *tables = o.tables, *format = formats[o.format], *elf = o.elf, *qemu = o.qemu;
+    const char *scn_path = o.scenario;
+    const int csv = o.csv;
     static scenario_t scn;
     static cspace_t map;
     tbl_meta_t meta;
@@ -172,36 +177,43 @@ int cmd_pil(int argc, char **argv)
     if (tbl_open(tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0], err,
                  sizeof err) != 0)
         return cli_error(CMD, "%s", err);
-    if (learn) {
+
+    if (o.learn) {
         static scenario_t arm;
         arm = scn;
-        if (adapt && scn_load(&arm, adapt, err, sizeof err) != 0)
+        if (o.adapt && scn_load(&arm, o.adapt, err, sizeof err) != 0)
             return cli_error(CMD, "%s", err);
-        const pil_learn_t o = {CMD, tables, &meta, weights, &arm, (int)learn, 100, 1ul, elf, qemu};
-        return pil_learn(&o);
+        const pil_learn_t l = {CMD, tables, &meta, weights, &arm, (int)o.learn, 100, 1ul, elf, qemu};
+        return pil_learn(&l);
     }
-    if (adapt)
-        return cli_error(CMD, "--adapt needs --learn");
 
     /* The descriptor, as the exporter writes it into the header. */
     static ctab_t ct;
+    const int i16 = o.format == 1;
     const uint32_t size = meta.layout.size;
-    ctab_build(&ct, &meta.layout, weights, meta.dt, !strcmp(format, "i16") ? CTRL_FMT_I16 : CTRL_FMT_F32,
-               CTAB_MU);
+    ctab_build(&ct, &meta.layout, weights, meta.dt, i16 ? CTRL_FMT_I16 : CTRL_FMT_F32, CTAB_MU);
     const ctrl_tables_t *tab = &ct.tab;
     static pil_ctx_t ctx;
     ctrl_limits_t lim;
     ctrl_limits_default(&lim);
     const int rc = ctrl_init(&ctx.ctrl, tab, &lim);
+    if (rc == CTRL_E_LAYOUT) {
+        /* ctrl_init keeps only "layout": ask the CMAC itself for the cause */
+        cmac_layout_t L;
+        const int crc = cmac_layout_init(&L, tab->lo, tab->width, tab->q, tab->size);
+        return cli_error(CMD, "%s: ctrl_init refused the tables: %s: %s", tables,
+                         ctrl_status_name(rc), cmac_status_name(crc));
+    }
     if (rc != CTRL_OK)
-        return cli_error(CMD, "%s: ctrl_init refused the tables (%d)", tables, rc);
+        return cli_error(CMD, "%s: ctrl_init refused the tables: %s", tables,
+                         ctrl_status_name(rc));
 
     cspace_build(&map, &scn);
     const int n = eval_starts(&scn, &map, 0, 1ul, starts, EVAL_MAX_STARTS);
     ctx.max_steps = scn.max_steps;
     ctx.rec = calloc((size_t)n * (size_t)scn.max_steps * 3u, sizeof *ctx.rec);
     if (!ctx.rec)
-        return cli_error(CMD, "out of memory"), 1;
+        return cli_fail(CMD, 1, "out of memory");
 
     /* Host reference; for float tables also the trainer's greedy evaluation. */
     int greedy_same = 0;
@@ -220,7 +232,7 @@ int cmd_pil(int argc, char **argv)
     counts_t hc;
     count(host_res, n, &hc);
     if (csv) {
-        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * 2u * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
+        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * 2u * (i16 ? 2u : 4u)),
                format, hc.success, hc.collision, hc.timeout, n);
         free(ctx.rec);
         return 0;
@@ -235,18 +247,20 @@ int cmd_pil(int argc, char **argv)
     }
 
     /* Processor in the loop. */
-    if (pil_link_start(&ctx.link, qemu, elf) != 0)
-        return cli_error(CMD, "cannot start %s", qemu), 1;
+    const int src = pil_link_start(&ctx.link, qemu, elf);
+    if (src != PIL_OK)
+        return cli_fail(CMD, 1, "cannot start %s: %s", qemu, pil_strerror(src));
     char line[256];
     int bad = 0;
     uint32_t crc = 0;
     pil_banner_t bn;
     const int brc = pil_link_banner(&ctx.link, &bn, line, sizeof line);
-    if (brc == -1) {
-        cli_error(CMD, "%s: no banner from the firmware (is %s runnable?)", elf, qemu);
+    if (brc == PIL_E_SILENT) {
+        cli_error(CMD, "%s: no banner from the firmware (is %s runnable?): %s", elf, qemu,
+                  pil_strerror(brc));
         bad = 1;
-    } else if (brc != 0) {
-        cli_error(CMD, "%s: unexpected banner '%s'", elf, line);
+    } else if (brc != PIL_OK) {
+        cli_error(CMD, "%s: unexpected banner '%s': %s", elf, line, pil_strerror(brc));
         bad = 1;
     } else if (pil_file_crc(tables, &crc) != 0 || bn.crc != crc ||
                bn.layout_id != pil_layout_id(&meta.layout) || bn.format != tab->format ||
@@ -261,8 +275,9 @@ int cmd_pil(int argc, char **argv)
     const double t0 = clock_now_s();
     for (int i = 0; i < n && !bad; i++) {
         eval_result_t r;
-        if (pil_link_reset(&ctx.link) != 0) {
-            cli_error(CMD, "firmware did not reset at start %d", i);
+        const int rrc = pil_link_reset(&ctx.link);
+        if (rrc != PIL_OK) {
+            cli_error(CMD, "firmware did not reset at start %d: %s", i, pil_strerror(rrc));
             bad = 1;
             break;
         }
