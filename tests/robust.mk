@@ -94,12 +94,12 @@ TIDY_CHECKS := -*,bugprone-*,-bugprone-easily-swappable-parameters,$\
                cert-err34-c,cert-flp30-c,cert-msc30-c,cert-msc50-c,cert-str34-c,$\
                misc-redundant-expression
 TIDY_SRC  := $(CORE_SRC) $(CTRL_SRC) $(TRAINER_SRC) trainer/app/main.c $(wildcard tests/fuzz/*.c)
-TIDY_ARGS := -std=c99 $(FPFLAGS) $(INC) -D_POSIX_C_SOURCE=200809L
+TIDY_ARGS := -std=c99 $(FPFLAGS) $(INC) -D_POSIX_C_SOURCE=200809L -DRLARM_CTRL_LEARN=1
 
 check-static: | deps-check
 	cppcheck $(CPPCHECK_FLAGS) firmware trainer
 	clang-tidy --quiet --checks='$(TIDY_CHECKS)' --warnings-as-errors='*' $(TIDY_SRC) -- $(TIDY_ARGS)
-	clang-tidy --quiet --checks='$(TIDY_CHECKS)' --warnings-as-errors='*' $(CTRL_SRC) -- $(TIDY_ARGS) -DRLARM_CTRL_LEARN=1
+	clang-tidy --quiet --checks='$(TIDY_CHECKS)' --warnings-as-errors='*' $(CTRL_SRC) -- $(TIDY_ARGS) -URLARM_CTRL_LEARN
 	@echo "check-static: cppcheck and clang-tidy clean"
 
 # ---- fuzzing --------------------------------------------------------------------------

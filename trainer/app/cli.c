@@ -135,15 +135,16 @@ static int store(const cli_opt_t *o, const char *v, char *dest)
         return 0;
     }
     case CLI_DOUBLES: {
-        double x[8];
+        double x[8] = {0};
+        const int n = o->count < 8 ? o->count : 8; /* the tables ask for at most 8 */
         const char *p = v;
-        for (int k = 0; k < o->count && k < 8; k++) {
+        for (int k = 0; k < n; k++) {
             if (!full_double(p, &end, &x[k]) || x[k] < o->lo || x[k] > o->hi ||
-                *end != (k + 1 < o->count ? ',' : '\0'))
+                *end != (k + 1 < n ? ',' : '\0'))
                 return -1;
             p = end + 1;
         }
-        memcpy(d, x, sizeof x[0] * (size_t)o->count);
+        memcpy(d, x, sizeof x[0] * (size_t)n);
         return 0;
     }
     case CLI_STRING:

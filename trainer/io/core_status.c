@@ -11,7 +11,7 @@ static const char *lookup(const char *const *table, int n, int code)
     return code <= 0 && code > -n ? table[-code] : 0;
 }
 
-#define NAME(t, code) (lookup(t, (int)(sizeof t / sizeof t[0]), code))
+#define NAME(t, code) (lookup((t), (int)(sizeof(t) / sizeof((t)[0])), (code)))
 #define OR_UNKNOWN(s) ((s) ? (s) : "unknown code")
 
 const char *cmac_status_name(int code)
@@ -47,10 +47,10 @@ const char *ctrl_status_name(int code)
         [-CTRL_OK] = "CTRL_OK",
         [-CTRL_E_LAYOUT] = "CTRL_E_LAYOUT (cmac_layout_init refused lo, width, q or size)",
         [-CTRL_E_HASHED] = "CTRL_E_HASHED (the hashed flag disagrees with the layout)",
-        [-CTRL_E_FORMAT] = "CTRL_E_FORMAT (unknown format, or a mu table or its scale "
-                           "missing)",
+        [-CTRL_E_FORMAT] = "CTRL_E_FORMAT (unknown format, or a mu table or scale missing)",
         [-CTRL_E_LIMITS] = "CTRL_E_LIMITS (a limit not finite, min > max, or a bound not > 0)",
         [-CTRL_E_LEARN] = "CTRL_E_LEARN (learning needs all tables, or bad parameters)",
+        [-CTRL_E_CRC] = "CTRL_E_CRC (the arrays' CRC-32 is not the descriptor's: corrupted)",
     };
     return OR_UNKNOWN(NAME(t, code));
 }

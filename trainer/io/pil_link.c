@@ -171,34 +171,40 @@ int pil_link_reset(pil_link_t *l)
     return strcmp(line, "OK") != 0 ? PIL_E_PROTOCOL : PIL_OK;
 }
 
-/* Send "<cmd> x0 .. x3 [more...]" (the hex of each word) and read the "T tau0 tau1
- * flags" answer into tf; returns as pil_link_step. */
-static int exchange(pil_link_t *l, char cmd, const float x[RLARM_INPUTS], const uint32_t *more,
-                    int n_more, uint32_t tf[3], char *line, size_t cap)
+/* Send "<cmd> w0 w1 ..." (n words, each as hex) and read the "T tau0 tau1 flags"
+ * answer into tf; returns as pil_link_step. */
+static int exchange(pil_link_t *l, char cmd, const uint32_t *words, int n, uint32_t tf[3],
+                    char *line, size_t cap)
 {
     static const char *const bare[3] = {"", "", ""};
     char out[160];
-    int n = snprintf(out, sizeof out, "%c", cmd);
-    for (int i = 0; i < RLARM_INPUTS + n_more; i++)
-        n += snprintf(out + n, sizeof out - (size_t)n, " %08x",
-                      (unsigned)(i < RLARM_INPUTS ? pil_f2u(x[i]) : more[i - RLARM_INPUTS]));
-    snprintf(out + n, sizeof out - (size_t)n, "\n");
+    int len = snprintf(out, sizeof out, "%c", cmd);
+    for (int i = 0; i < n; i++)
+        len += snprintf(out + len, sizeof out - (size_t)len, " %08x", (unsigned)words[i]);
+    snprintf(out + len, sizeof out - (size_t)len, "\n");
     if (fw_send(l, out) != 0 || fw_line(l, line, cap) != 0)
-        return PIL_E_SILENT;
-    return parse_hex_fields(line, "T", bare, 3, tf) != 0 ? PIL_E_PROTOCOL : PIL_OK;
+        return -1;
+    return parse_hex_fields(line, "T", bare, 3, tf) != 0 ? -2 : 0;
 }
 
 int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], char *line,
                   size_t cap)
 {
-    return exchange(l, 'S', x, NULL, 0, tf, line, cap);
+    uint32_t w[RLARM_INPUTS];
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        w[i] = pil_f2u(x[i]);
+    return exchange(l, 'S', w, RLARM_INPUTS, tf, line, cap);
 }
 
 int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end, uint32_t tf[3],
                    char *line, size_t cap)
 {
-    const uint32_t more[2] = {pil_f2u(r), (uint32_t)end};
-    return exchange(l, 'L', x, more, 2, tf, line, cap);
+    uint32_t w[RLARM_INPUTS + 2];
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        w[i] = pil_f2u(x[i]);
+    w[RLARM_INPUTS] = pil_f2u(r);
+    w[RLARM_INPUTS + 1] = (uint32_t)end;
+    return exchange(l, 'L', w, RLARM_INPUTS + 2, tf, line, cap);
 }
 
 int pil_link_weights(pil_link_t *l, uint32_t *crc, char *line, size_t cap)
