@@ -903,7 +903,7 @@ START_TEST(status_names)
         {pil_strerror, PIL_E_PROTOCOL, "PIL_"},
         {cmac_status_name, CMAC_E_SIZE, "CMAC_"},
         {learner_status_name, LEARNER_E_QUEUE, "LEARNER_"},
-        {ctrl_status_name, CTRL_E_LEARN, "CTRL_"},
+        {ctrl_status_name, CTRL_E_CRC, "CTRL_"},
     };
     for (size_t f = 0; f < sizeof fam / sizeof fam[0]; f++) {
         for (int c = 0; c >= fam[f].last; c--) {
