@@ -2,17 +2,21 @@
 # processor-in-the-loop test and benchmark. Included by the top-level Makefile.
 #
 #   make export          tables (runs/last/tables.bin, or EXPORT_TABLES=...) -> C headers
-#   make firmware        MPS2 AN386 images (float32 and int16 tables): ELF, .bin, map, sizes
-#   make firmware-riscv  the same sources for RV32IMAFC (compile and link only)
-#   make pil             closed loop: firmware under qemu-system-arm, arm on the host
+#   make firmware        Cortex-M4F images (float32 and int16 tables) for two boards,
+#                        MPS2 AN386 (build/fw/{f32,i16}) and STM32F405
+#                        (build/fw/stm32-{f32,i16}): ELF, .bin, map, sizes
+#   make firmware-riscv  the same application for RV32IMAFC, qemu virt (build/fw/rv)
+#   make pil             closed loop: each image under qemu, the arm on the host
 #   make bench-fw        instructions per step, flash, RAM, stack against the targets
 #   make tablesize       Case 2 in 20736/16384/8192/4096 cells: success against flash
-#   make check-fw        (part of make check) export round trip, layout mismatch,
-#                        safe output, no hosted symbols, PIL agreement
+#   make check-fw        (part of make check) export round trip, CRC refusal, layout
+#                        mismatch, no hosted symbols, PIL agreement on every board
 #
-# Layers: FW_CORE_SRC (freestanding core + ctrl, no board) and FW_PORT_SRC
-# (firmware/port/mps2-an386: startup, vectors, UART, semihosting, PIL loop). Only
-# the port sees the board; only the port links the target's C library.
+# Layers: FW_CORE_SRC (freestanding core + ctrl, no board), FW_APP_SRC (the PIL
+# server, firmware/pil: talks to a board through firmware/port/board.h) and a
+# board's BOARD_SRC_* (firmware/port/<board>: startup, vectors, clocks, UART, the
+# control loop; cortex-m/ is what the two Cortex-M4F boards share). Only a board
+# sees its hardware; only a board links the target's C library (memcpy, memset).
 
 FW          := $(BUILD)/fw
 ARM_PREFIX  ?= arm-none-eabi-
@@ -22,18 +26,31 @@ ARM_NM      := $(ARM_PREFIX)nm
 ARM_OBJCOPY := $(ARM_PREFIX)objcopy
 RV_CC       ?= riscv64-unknown-elf-gcc
 QEMU_ARM    ?= qemu-system-arm
+QEMU_RV     ?= qemu-system-riscv32
 ARM_ARCH    := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 RV_ARCH     := -march=rv32imafc -mabi=ilp32f -mcmodel=medany
 FW_OPT      ?= -O2
 # The strict list of the core, plus freestanding code generation. -ffp-contract=off
 # as on the host: a fused multiply-add would break bit equality with the host.
+# -fno-math-errno: sqrtf is the FPU's instruction (correctly rounded, as the host's),
+# not newlib's call, which sets errno and links __errno and its 1 KB impure_data.
 FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
-               -ffunction-sections -fdata-sections -Iinclude
-FW_PORT      := firmware/port/mps2-an386
+               -fno-math-errno -ffunction-sections -fdata-sections -Iinclude -Ifirmware/port
 FW_CORE_SRC  := firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
                 firmware/core/reward.c firmware/ctrl/ctrl.c
-FW_PORT_SRC  := $(FW_PORT)/startup.c $(FW_PORT)/semihost.c $(FW_PORT)/uart.c $(FW_PORT)/pil_main.c
+FW_APP_SRC   := firmware/pil/pil.c
+CM_PORT      := firmware/port/cortex-m
+CM_SRC       := $(CM_PORT)/startup.c $(CM_PORT)/semihost.c $(CM_PORT)/cortex_m.c
 RV_PORT      := firmware/port/riscv-virt
+
+# Boards: port folder, sources, compile flags, qemu machine.
+BOARD_DIR_mps2   := firmware/port/mps2-an386
+BOARD_SRC_mps2   := $(CM_SRC) $(BOARD_DIR_mps2)/board.c
+BOARD_DEFS_mps2  :=
+BOARD_DIR_stm32  := firmware/port/stm32f405
+BOARD_SRC_stm32  := $(CM_SRC) $(addprefix $(BOARD_DIR_stm32)/,clock.c control_loop.c board.c vectors.c)
+# qemu's netduinoplus2 has no RCC and clocks its timers at 48 MHz (stm32f405/clock.h)
+BOARD_DEFS_stm32 := -DSTM32F405_QEMU=1
 
 # What gets exported: the tables of the last `make train`, the mu tables only
 # (EXPORT_FUNCS=mu,v adds V for monitoring; the learn image takes all five).
@@ -71,28 +88,31 @@ $(foreach v,$(FW_VARIANTS) learn,$(eval $(call fw_export_rule,$(FW)/$(v),$(EXPOR
 export: $(foreach v,$(FW_VARIANTS),$(FW)/$(v)/rlarm_tables_gen.h)
 
 # ---- Cortex-M4F images ---------------------------------------------------------
-# fw_image NAME, DIR, EXTRA_DEFS: DIR/rlarm_fw.{elf,bin,map}; every object keeps its
-# -fstack-usage (.su) and call graph (.ci) beside it for the stack bound.
+# fw_image_rule DIR, HEADER_DIR, BOARD, EXTRA_DEFS: DIR/rlarm_fw.{elf,bin,map}; every
+# object keeps its -fstack-usage (.su) and call graph (.ci) beside it for the stack bound.
 define fw_image_rule
-$(2)/obj/%.o: %.c $(2)/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
+$(1)/obj/%.o: %.c $(2)/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
 	@mkdir -p $$(dir $$@)
-	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) $(3) -I$(2) -I$(FW_PORT) -fstack-usage \
-	    -fcallgraph-info=su -c $$< -o $$@
-$(2)/rlarm_fw.elf: $(call obj,$(2)/obj,$(FW_CORE_SRC) $(FW_PORT_SRC)) $(FW_PORT)/link.ld
-	$(ARM_CC) $(ARM_ARCH) -nostartfiles -T $(FW_PORT)/link.ld -Wl,--gc-sections \
-	    -Wl,-Map=$(2)/rlarm_fw.map -Wl,--print-memory-usage $$(filter %.o,$$^) -lm -lc -lgcc -o $$@
-	$(ARM_OBJCOPY) -O binary $$@ $(2)/rlarm_fw.bin
+	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) $(BOARD_DEFS_$(3)) $(4) -I$(2) -I$(CM_PORT) \
+	    -I$(BOARD_DIR_$(3)) -fstack-usage -fcallgraph-info=su -c $$< -o $$@
+$(1)/rlarm_fw.elf: $(call obj,$(1)/obj,$(FW_CORE_SRC) $(FW_APP_SRC) $(BOARD_SRC_$(3))) \
+                   $(BOARD_DIR_$(3))/link.ld $(CM_PORT)/sections.ld
+	$(ARM_CC) $(ARM_ARCH) -nostartfiles -L$(CM_PORT) -T $(BOARD_DIR_$(3))/link.ld -Wl,--gc-sections \
+	    -Wl,-Map=$(1)/rlarm_fw.map -Wl,--print-memory-usage $$(filter %.o,$$^) -lc -lgcc -o $$@
+	$(ARM_OBJCOPY) -O binary $$@ $(1)/rlarm_fw.bin
 endef
-$(foreach v,$(FW_VARIANTS) learn,$(eval $(call fw_image_rule,$(v),$(FW)/$(v),$(FW_DEFS_$(v)))))
+$(foreach v,$(FW_VARIANTS) learn,$(eval $(call fw_image_rule,$(FW)/$(v),$(FW)/$(v),mps2,$(FW_DEFS_$(v)))))
+$(foreach v,$(FW_VARIANTS),$(eval $(call fw_image_rule,$(FW)/stm32-$(v),$(FW)/$(v),stm32,)))
 
-FW_ELFS := $(foreach v,$(FW_VARIANTS),$(FW)/$(v)/rlarm_fw.elf)
+FW_ELFS       := $(foreach v,$(FW_VARIANTS),$(FW)/$(v)/rlarm_fw.elf)
+FW_STM32_ELFS := $(foreach v,$(FW_VARIANTS),$(FW)/stm32-$(v)/rlarm_fw.elf)
 
-firmware: $(FW_ELFS)
-	@for v in $(FW_VARIANTS); do \
-	    echo "== $(FW)/$$v/rlarm_fw.elf (tables $$v, $(EXPORT_FUNCS))"; \
-	    $(ARM_SIZE) -A $(FW)/$$v/rlarm_fw.elf | awk '$$1 ~ /^\.(text|ARM.exidx|data|bss|stack)$$/'; \
-	    $(PYTHON) tools/fw_report.py size $(FW)/$$v; \
-	    $(PYTHON) tools/fw_report.py stack $(FW)/$$v ctrl_step; \
+firmware: $(FW_ELFS) $(FW_STM32_ELFS)
+	@for d in $(FW_VARIANTS) $(addprefix stm32-,$(FW_VARIANTS)); do \
+	    echo "== $(FW)/$$d/rlarm_fw.elf (tables $${d#stm32-}, $(EXPORT_FUNCS))"; \
+	    $(ARM_SIZE) -A $(FW)/$$d/rlarm_fw.elf | awk '$$1 ~ /^\.(text|ARM.exidx|data|bss|stack)$$/'; \
+	    $(PYTHON) tools/fw_report.py size $(FW)/$$d; \
+	    $(PYTHON) tools/fw_report.py stack $(FW)/$$d ctrl_step; \
 	done
 
 # The on-line learning image: all five functions in float, a RAM copy of them.
@@ -101,31 +121,38 @@ firmware-learn: $(FW)/learn/rlarm_fw.elf
 	$(PYTHON) tools/fw_report.py size $(FW)/learn
 	$(PYTHON) tools/fw_report.py stack $(FW)/learn ctrl_learn_step
 
-# ---- RISC-V: the same freestanding sources, compile and link only ----------------
+# ---- RISC-V: the same application on qemu virt, no C library at all ---------------
+# Every core source compiles; the greedy controller (ctrl, cmac) and the PIL server
+# link (the port's math.h maps the few libm calls to builtins).
+RV_FLAGS := $(RV_ARCH) $(FW_CFLAGS) -isystem $(RV_PORT)/include -fstack-usage -fcallgraph-info=su
 $(FW)/rv/obj/%.o: %.c $(FW)/f32/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
 	@mkdir -p $(dir $@)
-	$(RV_CC) $(RV_ARCH) $(FW_CFLAGS) -I$(FW)/f32 -isystem $(RV_PORT)/include -c $< -o $@
+	$(RV_CC) $(RV_FLAGS) -I$(FW)/f32 -c $< -o $@
 $(FW)/rv/obj/start.o: $(RV_PORT)/start.S | deps-firmware
 	@mkdir -p $(dir $@)
 	$(RV_CC) $(RV_ARCH) -c $< -o $@
-# Every core source compiles; the greedy controller (ctrl, cmac) links, with no
-# C library at all (the port's math.h maps the few libm calls to builtins).
-$(FW)/rv/rlarm_fw_rv32.elf: $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(FW_CORE_SRC) $(RV_PORT)/main.c) $(RV_PORT)/link.ld
-	$(RV_CC) $(RV_ARCH) -nostdlib -T $(RV_PORT)/link.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
-	    -Wl,-Map=$(FW)/rv/rlarm_fw_rv32.map $(FW)/rv/obj/start.o \
-	    $(call obj,$(FW)/rv/obj,firmware/ctrl/ctrl.c firmware/core/cmac.c $(RV_PORT)/main.c) -lgcc -o $@
-firmware-riscv: $(FW)/rv/rlarm_fw_rv32.elf
+RV_LINK = $(RV_CC) $(RV_ARCH) -nostdlib -T $(RV_PORT)/link.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments
+RV_APP  := firmware/ctrl/ctrl.c firmware/core/cmac.c $(RV_PORT)/board.c $(FW_APP_SRC)
+$(FW)/rv/rlarm_fw.elf: $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(FW_CORE_SRC) $(RV_APP)) $(RV_PORT)/link.ld
+	$(RV_LINK) -Wl,-Map=$(FW)/rv/rlarm_fw.map $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(RV_APP)) -lgcc -o $@
+firmware-riscv: $(FW)/rv/rlarm_fw.elf
 	$(RV_CC:gcc=size) $<
 
 # ---- processor in the loop ------------------------------------------------------
+# Every image in closed loop with the host arm; each must agree with the host bit
+# for bit (rlarm pil --machine picks qemu's board).
 PIL_ARGS ?=
-pil: $(BUILD)/rlarm $(FW_ELFS)
+pil: $(BUILD)/rlarm $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf
 	@if ! command -v $(QEMU_ARM) >/dev/null 2>&1; then \
 	    echo "pil: SKIPPED: $(QEMU_ARM) not found (sh tools/deps.sh pil installs it)"; exit 0; fi; \
 	for v in $(FW_VARIANTS); do \
-	    ./$(BUILD)/rlarm pil --tables $(EXPORT_TABLES) --format $$v \
-	        --firmware $(FW)/$$v/rlarm_fw.elf --qemu $(QEMU_ARM) $(PIL_ARGS) || exit 1; \
-	done
+	    for b in mps2-an386:$(FW)/$$v netduinoplus2:$(FW)/stm32-$$v; do \
+	        ./$(BUILD)/rlarm pil --tables $(EXPORT_TABLES) --format $$v --machine $${b%%:*} \
+	            --firmware $${b#*:}/rlarm_fw.elf --qemu $(QEMU_ARM) $(PIL_ARGS) || exit 1; \
+	    done; \
+	done; \
+	./$(BUILD)/rlarm pil --tables $(EXPORT_TABLES) --format f32 --machine virt \
+	    --firmware $(FW)/rv/rlarm_fw.elf --qemu $(QEMU_RV) $(PIL_ARGS)
 
 # ---- benchmark --------------------------------------------------------------------
 # Instructions per step: qemu runs the f32 image with one guest instruction per
@@ -181,30 +208,36 @@ check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin | deps-
 
 # ---- cross-target determinism ------------------------------------------------------
 # The same probe of the core's arithmetic (PCG32, Gaussian, logarithm, CMAC tiles,
-# learner updates; tests/fw/xtarget.c) built for the host and for the Cortex-M4F
-# and run under qemu: the two outputs must be equal byte for byte. (qemu writes the
-# semihosting console to its standard error when that is not a terminal.)
+# learner updates; tests/fw/xtarget.c) built for the host, the Cortex-M4F (MPS2)
+# and RV32IMAFC (virt) and run under qemu, printing on the board's UART: the
+# outputs must be equal byte for byte.
 XT       := $(FW)/xtarget
 XT_CORE  := tests/fw/xtarget.c firmware/core/cmac.c firmware/core/learner.c \
             firmware/core/prng.c
-XT_PORT  := $(FW_PORT)/startup.c $(FW_PORT)/semihost.c tests/fw/xtarget_main.c
+XT_APP   := $(XT_CORE) firmware/ctrl/ctrl.c tests/fw/xtarget_main.c
 $(XT)/xtarget_host: $(XT_CORE) tests/fw/xtarget_host.c tests/fw/xtarget.h firmware/firmware.mk
 	@mkdir -p $(dir $@)
 	$(CC) $(CORE_WARN) $(FPFLAGS) $(OPT) -Iinclude -Itests/fw $(filter %.c,$^) -o $@ -lm
 $(XT)/obj/%.o: %.c tests/fw/xtarget.h firmware/firmware.mk | deps-firmware
 	@mkdir -p $(dir $@)
-	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) -Itests/fw -I$(FW_PORT) -c $< -o $@
-$(XT)/xtarget.elf: $(call obj,$(XT)/obj,$(XT_CORE) $(XT_PORT)) $(FW_PORT)/link.ld
-	$(ARM_CC) $(ARM_ARCH) -nostartfiles -T $(FW_PORT)/link.ld -Wl,--gc-sections \
-	    $(filter %.o,$^) -lm -lc -lgcc -o $@
+	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) -Itests/fw -I$(CM_PORT) -c $< -o $@
+$(XT)/xtarget.elf: $(call obj,$(XT)/obj,$(XT_APP) $(BOARD_SRC_mps2)) $(BOARD_DIR_mps2)/link.ld
+	$(ARM_CC) $(ARM_ARCH) -nostartfiles -L$(CM_PORT) -T $(BOARD_DIR_mps2)/link.ld -Wl,--gc-sections \
+	    $(filter %.o,$^) -lc -lgcc -o $@
+$(XT)/rv/obj/%.o: %.c tests/fw/xtarget.h firmware/firmware.mk | deps-firmware
+	@mkdir -p $(dir $@)
+	$(RV_CC) $(RV_FLAGS) -Itests/fw -c $< -o $@
+$(XT)/xtarget_rv32.elf: $(FW)/rv/obj/start.o $(call obj,$(XT)/rv/obj,$(XT_APP) $(RV_PORT)/board.c) $(RV_PORT)/link.ld
+	$(RV_LINK) $(filter %.o,$^) -lgcc -o $@
 CHECK_EXTRA += check-xtarget
-check-xtarget: $(XT)/xtarget_host $(XT)/xtarget.elf | deps-pil
-	@if ! command -v $(QEMU_ARM) >/dev/null 2>&1; then \
-	    echo "check-xtarget: SKIPPED: $(QEMU_ARM) not found (sh tools/deps.sh pil)"; exit 0; fi; \
-	./$(XT)/xtarget_host > $(XT)/host.txt && \
-	timeout 60 $(QEMU_ARM) -M mps2-an386 -nographic -monitor none \
-	    -semihosting-config enable=on,target=native -kernel $(XT)/xtarget.elf \
-	    < /dev/null > /dev/null 2> $(XT)/mcu.txt && \
-	if cmp -s $(XT)/host.txt $(XT)/mcu.txt; then \
-	    echo "check-xtarget: host and Cortex-M4F agree on all $$(wc -l < $(XT)/host.txt) lines"; \
-	else echo "check-xtarget: host and Cortex-M4F differ:"; diff $(XT)/host.txt $(XT)/mcu.txt; exit 1; fi
+check-xtarget: $(XT)/xtarget_host $(XT)/xtarget.elf $(XT)/xtarget_rv32.elf | deps-pil
+	@./$(XT)/xtarget_host > $(XT)/host.txt
+	@set -e; for t in "Cortex-M4F:$(QEMU_ARM) -M mps2-an386 -semihosting-config enable=on,target=native:$(XT)/xtarget.elf" \
+	                  "RV32IMAFC:$(QEMU_RV) -M virt -bios none:$(XT)/xtarget_rv32.elf"; do \
+	    name=$${t%%:*}; rest=$${t#*:}; q=$${rest%%:*}; elf=$${rest#*:}; \
+	    timeout 60 $$q -display none -monitor none -serial stdio -kernel $$elf \
+	        < /dev/null > $(XT)/mcu.txt 2> $(XT)/mcu.err || { echo "check-xtarget: $$name run failed"; cat $(XT)/mcu.err; exit 1; }; \
+	    if cmp -s $(XT)/host.txt $(XT)/mcu.txt; then \
+	        echo "check-xtarget: host and $$name agree on all $$(wc -l < $(XT)/host.txt) lines"; \
+	    else echo "check-xtarget: host and $$name differ:"; diff $(XT)/host.txt $(XT)/mcu.txt; exit 1; fi; \
+	done

@@ -71,7 +71,7 @@ check-kill: $(BUILD)/rlarm
 # pointers to different objects: that one finding is suppressed there.
 CPPCHECK_FLAGS := -q --enable=warning,portability,performance --error-exitcode=1 \
                   --inline-suppr --std=c99 -Iinclude -Itrainer -D_POSIX_C_SOURCE=200809L \
-                  --suppress=comparePointers:firmware/port/mps2-an386/startup.c
+                  --suppress=comparePointers:firmware/port/cortex-m/startup.c
 
 # clang-tidy, on the host-compiled C (core, control loop in both builds, trainer, fuzz
 # targets). The check set:

@@ -4,7 +4,7 @@
 #   build    gcc and make (present on this machine kind; checked, not installed)
 #   check    the unit tests and their tools
 #   firmware the Cortex-M and RISC-V cross compilers (and numpy, for the exporter)
-#   pil      qemu for the processor-in-the-loop test
+#   pil      qemu (Arm and RISC-V) for the processor-in-the-loop tests
 #   figures  numpy and gnuplot
 #   fuzz     clang with libFuzzer
 set -eu
@@ -12,7 +12,7 @@ set -eu
 pkgs_build="gcc make"
 pkgs_check="check pkg-config python3-numpy python3-pytest gnuplot-nox valgrind cppcheck clang-tidy"
 pkgs_firmware="gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf python3-numpy"
-pkgs_pil="qemu-system-arm"
+pkgs_pil="qemu-system-arm qemu-system-misc"
 pkgs_figures="python3-numpy gnuplot-nox"
 pkgs_fuzz="clang"
 

@@ -4,8 +4,8 @@
  * The host reference runs ctrl_step (the same source the firmware compiles) on
  * descriptor tables built here from the tables file: float32 copied, or int16
  * quantized by ctrl_quantize_i16 exactly as tools/rlarm_export.py does. With
- * --firmware, qemu-system-arm -M mps2-an386 runs the image, its UART0 on qemu's
- * stdio (our pipes); every control step the host sends the state as the hex of
+ * --firmware, qemu (--machine: mps2-an386, netduinoplus2 or virt) runs the image,
+ * its UART on qemu's stdio (our pipes); every control step the host sends the state as the hex of
  * its float bits ("S x0 x1 x2 x3"), the firmware answers "T tau0 tau1 flags",
  * the host integrates. Start by start, outcome, steps and every torque's bits must
  * equal the host reference's; any difference fails the command (exit 1).
@@ -33,11 +33,12 @@
 static void usage(void)
 {
     puts("usage: rlarm pil [--tables FILE] [--format f32|i16] [--firmware ELF] [--qemu PATH]\n"
-         "                 [--csv] [--scenario FILE]\n"
+         "                 [--machine mps2-an386|netduinoplus2|virt] [--csv] [--scenario FILE]\n"
          "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with FILE's tables\n"
          "(default runs/last/tables.bin) in float32 or int16 from the fixed start set, on\n"
-         "the host. With --firmware, also runs ELF under qemu-system-arm -M mps2-an386 in\n"
-         "closed loop and requires the same outcome, steps and torque bits at every start.\n"
+         "the host. With --firmware, also runs ELF under qemu (--qemu, default\n"
+         "qemu-system-arm; -M --machine, default mps2-an386) in closed loop and requires\n"
+         "the same outcome, steps and torque bits at every start.\n"
          "--csv prints one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts\n"
          "(flash_bytes: the mu1 and mu2 tables).");
 }
@@ -250,7 +251,19 @@ static int file_crc(const char *path, uint32_t *crc)
     return ok ? 0 : -1;
 }
 
-static pid_t start_qemu(const char *qemu, const char *elf, int *to, int *from)
+/* The qemu boards of the ports (firmware/port/): -M and the options each needs.
+ * netduinoplus2: virtual time from the instruction count (1 ns each) and idle
+ * time skipped, so that waiting for the 50 Hz control tick costs no wall time
+ * (the image steps in its timer interrupt). virt: no firmware but the image. */
+static const struct {
+    const char *name, *opt, *val;
+} machines[] = {
+    {"mps2-an386", NULL, NULL},
+    {"netduinoplus2", "-icount", "shift=0,sleep=off"},
+    {"virt", "-bios", "none"},
+};
+
+static pid_t start_qemu(const char *qemu, int m, const char *elf, int *to, int *from)
 {
     int in[2], out[2];
     if (pipe(in) != 0 || pipe(out) != 0)
@@ -265,9 +278,10 @@ static pid_t start_qemu(const char *qemu, const char *elf, int *to, int *from)
         close(in[1]);
         close(out[0]);
         close(out[1]);
-        execlp(qemu, qemu, "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-serial",
-               "stdio", "-semihosting-config", "enable=on,target=native", "-kernel", elf,
-               (char *)NULL);
+        const char *args[] = {qemu, "-M", machines[m].name, "-display", "none", "-monitor", "none",
+                              "-serial", "stdio", "-semihosting-config", "enable=on,target=native",
+                              "-kernel", elf, machines[m].opt, machines[m].val, NULL};
+        execvp(qemu, (char *const *)(uintptr_t)args);
         fprintf(stderr, "rlarm pil: cannot run %s: %s\n", qemu, strerror(errno));
         _exit(127);
     }
@@ -299,7 +313,7 @@ int cmd_pil(int argc, char **argv)
 {
     const char *tables = "runs/last/tables.bin", *format = "f32", *elf = NULL;
     const char *qemu = "qemu-system-arm", *scn_path = NULL;
-    int csv = 0;
+    int csv = 0, machine = 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = NULL;
         if (!strcmp(a, "--help")) {
@@ -319,6 +333,12 @@ int cmd_pil(int argc, char **argv)
             elf = v;
         } else if (!strcmp(a, "--qemu")) {
             qemu = v;
+        } else if (!strcmp(a, "--machine")) {
+            const int nm = (int)(sizeof machines / sizeof machines[0]);
+            for (machine = 0; machine < nm && strcmp(v, machines[machine].name) != 0; machine++)
+                ;
+            if (machine == nm)
+                return cli_error(CMD, "--machine: '%s' is not mps2-an386, netduinoplus2 or virt", v);
         } else if (!strcmp(a, "--scenario")) {
             scn_path = v;
         } else {
@@ -403,7 +423,7 @@ int cmd_pil(int argc, char **argv)
 
     /* Processor in the loop. */
     signal(SIGPIPE, SIG_IGN);
-    const pid_t pid = start_qemu(qemu, elf, &ctx.to_fw, &ctx.from_fw);
+    const pid_t pid = start_qemu(qemu, machine, elf, &ctx.to_fw, &ctx.from_fw);
     if (pid < 0)
         return cli_error(CMD, "cannot start %s", qemu), 1;
     char line[256];

@@ -8,56 +8,10 @@
  * (96 KB flash with int16 tables, 2 KB RAM with the stack) are checked by
  * `make bench-fw`, not here, so that the float32 image still links.
  */
-ENTRY(Reset_Handler)
-
 MEMORY
 {
     FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4M
     RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
 
-/* Main stack, bytes; the control step needs far less (see `make bench-fw`). */
-__stack_size = DEFINED(__stack_size) ? __stack_size : 1024;
-
-SECTIONS
-{
-    .text : ALIGN(4)
-    {
-        KEEP(*(.vectors))
-        *(.text .text.*)
-        *(.rodata .rodata.*)
-        . = ALIGN(4);
-    } > FLASH
-
-    .ARM.exidx : ALIGN(4)
-    {
-        *(.ARM.exidx* .gnu.linkonce.armexidx.*)
-    } > FLASH
-
-    .data : ALIGN(4)
-    {
-        __data_start = .;
-        *(.data .data.*)
-        . = ALIGN(4);
-        __data_end = .;
-    } > RAM AT > FLASH
-    __data_load = LOADADDR(.data);
-
-    .bss (NOLOAD) : ALIGN(4)
-    {
-        __bss_start = .;
-        *(.bss .bss.* COMMON)
-        . = ALIGN(4);
-        __bss_end = .;
-    } > RAM
-
-    .stack (NOLOAD) : ALIGN(8)
-    {
-        __stack_bottom = .;
-        . += __stack_size;
-        . = ALIGN(8);
-        __stack_top = .;
-    } > RAM
-
-    /DISCARD/ : { *(.note.GNU-stack) *(.comment) }
-}
+INCLUDE sections.ld

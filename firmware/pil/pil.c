@@ -1,26 +1,31 @@
 /*
- * pil_main.c - the processor-in-the-loop firmware: the controller with the
- * compiled-in tables (rlarm_tables_gen.h, from tools/rlarm_export.py), served
- * over UART0 in a line protocol. The host (`rlarm pil`) integrates the arm.
+ * pil.c - the processor-in-the-loop firmware of every port: the controller with
+ * the compiled-in tables (rlarm_tables_gen.h, from tools/rlarm_export.py), served
+ * over the port's serial link (board.h) in a line protocol. The host (`rlarm pil`)
+ * integrates the arm.
  *
  * Protocol, one line each way, every number the hex of its IEEE 754 bits so that
  * nothing is lost in printing:
- *   boot           <- "RLARM-PIL 1 fmt=F layout=LLLLLLLL crc=CCCCCCCC size=N learn=0|1"
- *   "S x0 x1 x2 x3" -> ctrl_step(x)           <- "T tau0 tau1 flags"
+ *   boot           <- "RLARM-PIL 1 fmt=F layout=LLLLLLLL crc=CCCCCCCC size=N learn=0|1
+ *                      dt_us=D board=NAME"
+ *   "S x0 x1 x2 x3" -> board_step(x): the port's control loop steps on x
+ *                                             <- "T tau0 tau1 flags"
  *   "L x0 x1 x2 x3 r t" -> ctrl_learn_step (learn builds only; t = 0|1 terminal)
  *   "R"             -> ctrl_reset             <- "OK"
- *   "B n"           -> n steps over built-in states, for instruction counting
- *                      (bench_begin / bench_end bracket them)   <- "BENCH n faults"
- *   "Q"             -> exit through semihosting (qemu ends with status 0)
- * Anything else <- "E".
+ *   "B n"           -> n ctrl_step calls over built-in states, in thread mode, for
+ *                      instruction counting (bench_begin / bench_end bracket them)
+ *                      and the port's counter read around each
+ *                                             <- "BENCH n faults cmin cmax"
+ *   "Q"             -> leave main with 0 (qemu ends with status 0)
+ * Anything else <- "E". A refused ctrl_init prints "FAIL ctrl_init N" and enters
+ * board_safe_state(BOARD_SAFE_INIT, N).
  */
 #include <stdint.h>
 
+#include "board.h"
 #include "rlarm_config.h"
 #include "rlarm_ctrl.h"
 #include "rlarm_tables_gen.h"
-#include "semihost.h"
-#include "uart.h"
 
 static ctrl_instance_t ctrl;
 #if RLARM_CTRL_LEARN
@@ -41,11 +46,17 @@ void bench_end(void)
     __asm volatile("" ::: "memory");
 }
 
+static void put_str(const char *s)
+{
+    while (*s)
+        board_putc(*s++);
+}
+
 static void put_hex(uint32_t v)
 {
     static const char digits[] = "0123456789abcdef";
     for (int s = 28; s >= 0; s -= 4)
-        uart_putc(digits[(v >> s) & 0xFu]);
+        board_putc(digits[(v >> s) & 0xFu]);
 }
 
 static uint32_t f2u(float f)
@@ -73,7 +84,7 @@ static void get_line(char *buf, int cap)
 {
     int n = 0;
     for (;;) {
-        const char c = uart_getc();
+        const char c = board_getc();
         if (c == '\n')
             break;
         if (c != '\r' && n < cap - 1)
@@ -110,20 +121,23 @@ static int parse_hex(const char *p, uint32_t *out, int max)
 
 static void reply_tau(const float tau[RLARM_JOINTS], uint32_t flags)
 {
-    uart_putc('T');
+    board_putc('T');
     for (int j = 0; j < RLARM_JOINTS; j++) {
-        uart_putc(' ');
+        board_putc(' ');
         put_hex(f2u(tau[j]));
     }
-    uart_putc(' ');
+    board_putc(' ');
     put_hex(flags);
-    uart_putc('\n');
+    board_putc('\n');
 }
 
-/* n greedy steps at states spread over the accepted box (a 32-bit LCG). */
-static uint32_t bench(uint32_t n)
+/* n greedy steps at states spread over the accepted box (a 32-bit LCG); the
+ * port's counter (cycles or instructions) around each, its least and most. */
+static uint32_t bench(uint32_t n, uint32_t *cmin, uint32_t *cmax)
 {
     uint32_t seed = 12345u, faults = 0;
+    *cmin = 0xFFFFFFFFu;
+    *cmax = 0u;
     float x[RLARM_INPUTS], tau[RLARM_JOINTS];
     for (uint32_t s = 0; s < n; s++) {
         for (int i = 0; i < RLARM_INPUTS; i++) {
@@ -131,9 +145,13 @@ static uint32_t bench(uint32_t n)
             const float u = (float)(seed >> 8) * (1.0f / 16777216.0f);
             x[i] = ctrl.in_lo[i] + (ctrl.in_hi[i] - ctrl.in_lo[i]) * u;
         }
+        const uint32_t c0 = board_counter();
         bench_begin();
         faults += ctrl_step(&ctrl, x, tau) != 0u;
         bench_end();
+        const uint32_t dc = board_counter() - c0;
+        *cmin = dc < *cmin ? dc : *cmin;
+        *cmax = dc > *cmax ? dc : *cmax;
     }
     return faults;
 }
@@ -143,11 +161,14 @@ int main(void)
     static char line[96];
     uint32_t v[8];
     ctrl_limits_t lim;
-    uart_init();
+    board_init();
     ctrl_limits_default(&lim);
-    if (ctrl_init(&ctrl, &rlarm_tables, &lim) != CTRL_OK) {
-        uart_puts("FAIL ctrl_init\n");
-        return 1;
+    const int rc = ctrl_init(&ctrl, &rlarm_tables, &lim);
+    if (rc != CTRL_OK) {
+        put_str("FAIL ctrl_init ");
+        put_hex((uint32_t)-rc);
+        board_putc('\n');
+        board_safe_state(BOARD_SAFE_INIT, (uint32_t)-rc);
     }
 #if RLARM_CTRL_LEARN
     {
@@ -155,20 +176,26 @@ int main(void)
         learner_default_params(&p);
         p.mu_max = lim.torque_max;
         if (ctrl_learn_init(&ctrl, &p, ram_w, 1u) != CTRL_OK) {
-            uart_puts("FAIL ctrl_learn_init\n");
+            put_str("FAIL ctrl_learn_init\n");
             return 1;
         }
     }
 #endif
-    uart_puts("RLARM-PIL 1 fmt=");
-    uart_putc((char)('0' + RLARM_TABLES_FORMAT));
-    uart_puts(" layout=");
+    put_str("RLARM-PIL 1 fmt=");
+    board_putc((char)('0' + RLARM_TABLES_FORMAT));
+    put_str(" layout=");
     put_hex(RLARM_TABLES_LAYOUT_ID);
-    uart_puts(" crc=");
+    put_str(" crc=");
     put_hex(RLARM_TABLES_SRC_CRC32);
-    uart_puts(" size=");
+    put_str(" size=");
     put_hex(RLARM_TABLES_SIZE);
-    uart_puts(RLARM_CTRL_LEARN ? " learn=1\n" : " learn=0\n");
+    put_str(RLARM_CTRL_LEARN ? " learn=1" : " learn=0");
+    put_str(" dt_us=");
+    put_hex(RLARM_TABLES_DT_US);
+    put_str(" board=");
+    put_str(board_name);
+    board_putc('\n');
+    board_start(&ctrl);
     for (;;) {
         get_line(line, (int)sizeof line);
         const int n = parse_hex(line + 1, v, 8);
@@ -176,7 +203,7 @@ int main(void)
         if (line[0] == 'S' && n == RLARM_INPUTS) {
             for (int i = 0; i < RLARM_INPUTS; i++)
                 x[i] = u2f(v[i]);
-            const uint32_t flags = ctrl_step(&ctrl, x, tau);
+            const uint32_t flags = board_step(&ctrl, x, tau);
             reply_tau(tau, flags);
 #if RLARM_CTRL_LEARN
         } else if (line[0] == 'L' && n == RLARM_INPUTS + 2) {
@@ -188,18 +215,23 @@ int main(void)
 #endif
         } else if (line[0] == 'R' && n == 0) {
             ctrl_reset(&ctrl);
-            uart_puts("OK\n");
+            put_str("OK\n");
         } else if (line[0] == 'B' && n == 1) {
-            const uint32_t faults = bench(v[0]);
-            uart_puts("BENCH ");
+            uint32_t cmin, cmax;
+            const uint32_t faults = bench(v[0], &cmin, &cmax);
+            put_str("BENCH ");
             put_hex(v[0]);
-            uart_putc(' ');
+            board_putc(' ');
             put_hex(faults);
-            uart_putc('\n');
+            board_putc(' ');
+            put_hex(cmin);
+            board_putc(' ');
+            put_hex(cmax);
+            board_putc('\n');
         } else if (line[0] == 'Q') {
             return 0;
         } else {
-            uart_puts("E\n");
+            put_str("E\n");
         }
     }
 }

@@ -1,14 +1,18 @@
 /*
- * startup.c - vector table and reset handler of the MPS2 AN386 port (Cortex-M4F).
+ * startup.c - reset handler, the 16 system vectors and the fault path of the
+ * Cortex-M4F ports (mps2-an386, stm32f405). A port adds its external interrupt
+ * vectors in the section ".vectors.irq", which sections.ld places right after
+ * these 16 words.
  *
  * Reset: enable the FPU (CPACR: full access to CP10 and CP11) before any float
  * instruction, copy .data from its load address in flash, zero .bss, run main,
  * then report main's status to the debugger (semihosting SYS_EXIT) and stop.
- * Every fault handler reports failure the same way, so that a crashed firmware
- * ends the qemu run with a non-zero status instead of hanging the test.
+ * Every fault vector calls board_safe_state(BOARD_SAFE_EXCEPTION, vector): the
+ * weak default below ends a qemu run with a non-zero status instead of hanging.
  */
 #include <stdint.h>
 
+#include "board.h"
 #include "semihost.h"
 
 extern uint32_t __data_start[], __data_end[], __data_load[], __bss_start[], __bss_end[];
@@ -18,7 +22,7 @@ int main(void);
 void Reset_Handler(void);
 void Fault_Handler(void);
 
-#define CPACR (*(volatile uint32_t *)0xE000ED88u)
+#define CPACR (*(volatile uint32_t *)0xE000ED88u) /* Coprocessor Access Control */
 
 void Reset_Handler(void)
 {
@@ -29,16 +33,28 @@ void Reset_Handler(void)
         *d++ = *src++;
     for (uint32_t *b = __bss_start; b < __bss_end;)
         *b++ = 0u;
-    semihost_exit(main());
+    board_exit(main());
 }
 
 void Fault_Handler(void)
 {
+    uint32_t ipsr;
+    __asm volatile("mrs %0, ipsr" : "=r"(ipsr));
+    board_safe_state(BOARD_SAFE_EXCEPTION, ipsr & 0x1FFu);
+}
+
+/* The default safe state: mask interrupts and end the run (qemu: exit status 1).
+ * On hardware without a debugger the semihosting BKPT locks the core up, with the
+ * motor outputs left as they were: a real application overrides this. */
+__attribute__((weak)) void board_safe_state(uint32_t cause, uint32_t detail)
+{
+    (void)cause;
+    (void)detail;
+    __asm volatile("cpsid i" ::: "memory");
     semihost_exit(99);
 }
 
-/* The Cortex-M4 vector table: initial SP, reset, 14 system exceptions; this port
- * uses no interrupt, so the external ones are left out. */
+/* The Cortex-M4 system vectors: initial SP, reset, 14 system exceptions. */
 typedef void (*vector_t)(void);
 __attribute__((section(".vectors"), used)) static const vector_t vectors[16] = {
     (vector_t)(uintptr_t)__stack_top, /* initial main stack pointer */
