@@ -203,7 +203,7 @@ $(CK)/hashed/tables.bin: $(BUILD)/rlarm
 
 CHECK_EXTRA += check-fw
 check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin | deps-firmware deps-pil
-	$(PYTHON) tools/fw_check.py --build $(FW) --rlarm ./$(BUILD)/rlarm --qemu $(QEMU_ARM) \
+	$(PYTHON) tools/fw_check.py --build $(FW) --rlarm ./$(BUILD)/rlarm --qemu $(QEMU_ARM) --qemu-rv $(QEMU_RV) \
 	    --make "$(MAKE)" $(CK)/direct/tables.bin $(CK)/hashed/tables.bin
 
 # ---- cross-target determinism ------------------------------------------------------

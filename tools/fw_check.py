@@ -6,28 +6,39 @@
  1. export round trip: for both tables files and both formats, the generated
     header compiled into a host probe (tests/fw/export_probe.c) gives back
     every table value: float32 bit for bit, int16 equal to this tool's
-    quantization and within half a step of the float; and the probe's
+    quantization and within half a step of the float; its arrays' CRC-32 (zlib
+    here, ctrl_init's in C) and its period (dt) are the file's; the probe's
     controller gives numpy's CMAC read of mu (float: equal; int16: within K half
-    steps) at random states.
+    steps) at random states; and the same header with one array value edited is
+    refused by ctrl_init (CTRL_E_CRC), on the host and at boot of the STM32F405
+    image under qemu.
  2. layout mismatch: headers made for another layout must NOT compile
     (tests/fw/layout_probe.c with arm-none-eabi-gcc): K = 8 tables against
     the K = 4 firmware, a size edited in the header, a pinned
     RLARM_EXPECT_LAYOUT_ID of another layout; the right pin compiles.
- 3. the Cortex-M4F images and the RISC-V link of the same sources build.
- 4. no hosted symbol: the controller's objects (ctrl.o, cmac.o) have no
-    undefined symbol but each other's and memcpy/memset, and no image defines
-    or references malloc, free, printf and friends.
- 5. processor in the loop: `rlarm pil` with each image under qemu (skipped with
-    a message when qemu-system-arm is missing).
+ 3. the images build: MPS2 AN386 and STM32F405 (float32, int16), the on-line
+    learning image, RISC-V (qemu virt).
+ 4. no hosted symbol, in every image: the core and control objects
+    (firmware/core/*.o, ctrl.o) have no undefined symbol but each other's,
+    memcpy/memset and libm's expf, fabsf (the reward's, which no image links),
+    and no image defines or references __errno, impure_data, malloc, printf and
+    friends.
+ 5. processor in the loop: `rlarm pil` with the MPS2 images (both tables, both
+    formats, every start), the STM32F405 images (direct float32, hashed int16:
+    the step in its timer interrupt) and the RISC-V image (direct float32) on
+    the first PIL_SHORT starts, under qemu (skipped with a message when qemu is
+    missing).
 """
 
 import argparse
 import os
 import random
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
+import zlib
 
 import numpy as np
 
@@ -41,8 +52,18 @@ STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-Wconversion
           "-Wdouble-promotion", "-ffp-contract=off", "-Iinclude"]
 HOSTED = {"malloc", "free", "calloc", "realloc", "printf", "sprintf", "snprintf", "puts",
           "fopen", "fwrite", "fprintf", "_sbrk", "_write", "_read", "_open", "_close",
-          "_exit", "exit", "abort", "__assert_func", "_impure_ptr", "atexit"}
+          "_exit", "exit", "abort", "__assert_func", "_impure_ptr", "atexit", "__errno",
+          "errno", "impure_data", "_impure_data", "_reent", "__malloc_av_", "_malloc_r",
+          "_sbrk_r", "_fini", "_init"}
+NM = {"arm": "arm-none-eabi-nm", "rv": "riscv64-unknown-elf-nm"}
+# Images and their objects: directory under a firmware build, architecture.
+IMAGES = (("f32", "arm"), ("i16", "arm"), ("stm32-f32", "arm"), ("stm32-i16", "arm"),
+          ("learn", "arm"), ("rv", "rv"))
+# The reward (trainer-side: no image links it; the image check proves it) calls libm.
+LIBM_REWARD = {"expf", "fabsf"}
+CORE_OBJS = ("core/cmac.o", "core/learner.o", "core/prng.o", "core/reward.o", "ctrl/ctrl.o")
 FAILS = []
+PIL_SHORT = 20  # starts of the short PIL runs (STM32F405, RISC-V)
 
 
 def check(ok, what):
@@ -88,6 +109,26 @@ def round_trip(tables_path, fmt, tmp):
     check(int(head[1]) == t.size and int(head[2]) == t.hashed and
           int(head[4], 16) == rlarm_export.layout_id(t) and int(head[5], 16) == t.crc,
           "%s %s: header layout, layout id and source CRC-32 as the file" % (tables_path, fmt))
+    # the arrays' CRC-32 from the file's weights, with zlib; ctrl_init (C) accepted it
+    crc = 0
+    for f in (0, 1, 2):
+        col = t.w[:, f]
+        if fmt == "f32":
+            crc = zlib.crc32(np.asarray(col, "<f4").tobytes(), crc)
+        else:
+            q, sd = rlarm_export.quantize(col)
+            crc = zlib.crc32(struct.pack("<f", sd) + q.astype("<i2").tobytes(), crc)
+    check(int(head[6], 16) == crc & 0xFFFFFFFF and int(head[7]) == round(t.dt * 1e6) and
+          int(head[8], 16) == int(f2u(t.dt)),
+          "%s %s: arrays CRC-32 %s = zlib's %08x, dt %s us = the file's %g s" % (
+              tables_path, fmt, head[6], crc & 0xFFFFFFFF, head[7], t.dt))
+    # one value edited in the header: ctrl_init refuses it
+    bad = corrupt_header(os.path.join(d, "rlarm_tables_gen.h"), os.path.join(d, "bad"))
+    r = run(["gcc"] + STRICT + ["-O2", "-I" + bad, "tests/fw/export_probe.c",
+                                "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o", exe + "_bad", "-lm"])
+    rb = run([exe + "_bad"], input="") if r.returncode == 0 else r
+    check(r.returncode == 0 and rb.returncode == 1 and "init failed %d" % CTRL_E_CRC in rb.stdout,
+          "%s %s: a header with one mu2 value edited is refused (CTRL_E_CRC)" % (tables_path, fmt))
     tabs = {}
     taus = []
     for line in lines[1:]:
@@ -131,6 +172,46 @@ def round_trip(tables_path, fmt, tmp):
             bad += fl != 0 or e > tol
     check(bad == 0, "%s %s: controller = numpy CMAC at %d states%s" % (
         tables_path, fmt, len(X), "" if fmt == "f32" else " (worst %.3g Nm)" % worst))
+
+
+CTRL_E_CRC = -6
+
+
+def corrupt_header(path, out_dir):
+    """A copy of the header at path, in out_dir, with the first value of the mu2
+    array changed (a flash corruption the CRC must catch); returns out_dir."""
+    lines = open(path).read().split("\n")
+    at = next(i for i, l in enumerate(lines) if "rlarm_tables_mu2[RLARM_TABLES_SIZE] = {" in l) + 1
+    first, rest = lines[at].split(",", 1)
+    v = first.strip()
+    if v.endswith("f"):
+        new = "1.0f" if float(v[:-1]) != 1.0 else "2.0f"
+    else:
+        new = str(int(v) + 1 if int(v) < 32767 else int(v) - 1)
+    lines[at] = "    " + new + "," + rest
+    os.makedirs(out_dir, exist_ok=True)
+    open(os.path.join(out_dir, "rlarm_tables_gen.h"), "w").write("\n".join(lines))
+    return out_dir
+
+
+def boot_refuses(direct, tmp, mk, qemu):
+    """The STM32F405 image built with a corrupted header: at boot ctrl_init
+    refuses it and the safe state ends the run with a failure."""
+    fw = os.path.join(tmp, "fwbad")
+    r = run([sys.executable, "tools/rlarm_export.py", direct, "-o",
+             os.path.join(tmp, "good.h"), "--format", "f32", "--functions", "mu"])
+    corrupt_header(os.path.join(tmp, "good.h"), os.path.join(fw, "f32"))
+    elf = os.path.join(fw, "stm32-f32", "rlarm_fw.elf")
+    r = run(mk + ["--no-print-directory", elf, "EXPORT_TABLES=" + direct, "FW=" + fw])
+    if r.returncode != 0:
+        check(False, "build the STM32F405 image with a corrupted header\n" + r.stderr[-1500:])
+        return
+    r = run([qemu, "-M", "netduinoplus2", "-display", "none", "-monitor", "none", "-serial", "stdio",
+             "-semihosting-config", "enable=on,target=native", "-kernel", elf],
+            input="", timeout=60)
+    check(r.returncode != 0 and ("FAIL ctrl_init %08x" % -CTRL_E_CRC) in r.stdout,
+          "STM32F405 image with corrupted tables: refused at boot, safe state, qemu exit %d (%s)"
+          % (r.returncode, r.stdout.strip()))
 
 
 def compile_fails(header_dir, defs, tmp):
@@ -177,17 +258,24 @@ def layout_mismatch(direct_path, tmp):
 
 
 def hosted_symbols(fw_dir):
-    for v in ("f32", "i16"):
-        objs = [os.path.join(fw_dir, v, "obj/firmware", p) for p in ("ctrl/ctrl.o", "core/cmac.o")]
-        r = run(["arm-none-eabi-nm", "-u"] + objs)
-        und = {l.split()[-1] for l in r.stdout.splitlines() if l.strip() and not l.endswith(":")}
-        extra = und - {"cmac_layout_init", "cmac_hash", "cmac_tiles", "cmac_read", "memcpy", "memset"}
+    for v, arch in IMAGES:
+        elf = os.path.join(fw_dir, v, "rlarm_fw.elf")
+        if not os.path.exists(elf):
+            continue
+        objs = [os.path.join(fw_dir, v, "obj/firmware", p) for p in CORE_OBJS]
+        r = run([NM[arch]] + objs)
+        defined = run([NM[arch], "--defined-only"] + objs).stdout
+        own = {l.split()[-1] for l in defined.splitlines() if len(l.split()) == 3}
+        und = {l.split()[-1] for l in r.stdout.splitlines() if l.split()[:1] == ["U"]}
+        extra = und - own - {"memcpy", "memset"} - LIBM_REWARD
         check(r.returncode == 0 and not extra,
-              "%s: ctrl.o and cmac.o need no hosted symbol (undefined: %s)" % (v, sorted(und)))
-        r = run(["arm-none-eabi-nm", os.path.join(fw_dir, v, "rlarm_fw.elf")])
+              "%s: the core and control objects need nothing outside but memcpy/memset and "
+              "the reward's libm (%s)" % (v, sorted(und - own)))
+        r = run([NM[arch], elf])
         names = {l.split()[-1] for l in r.stdout.splitlines() if l.strip()}
         check(r.returncode == 0 and not (names & HOSTED),
-              "%s image links no malloc/free/printf/syscall (%s)" % (v, sorted(names & HOSTED)))
+              "%s image links no errno, impure_data, malloc, printf, syscall (%s)"
+              % (v, sorted(names & HOSTED)))
 
 
 def main():
@@ -195,6 +283,7 @@ def main():
     ap.add_argument("--build", required=True)
     ap.add_argument("--rlarm", required=True)
     ap.add_argument("--qemu", default="qemu-system-arm")
+    ap.add_argument("--qemu-rv", default="qemu-system-riscv32")
     ap.add_argument("--make", default="make")
     ap.add_argument("tables", nargs=2, help="direct and hashed tables files")
     a = ap.parse_args()
@@ -221,23 +310,34 @@ def main():
         "" if r.returncode == 0 else "\n" + r.stderr[-1500:]))
     for name in fw:
         hosted_symbols(fw[name])
-    if shutil.which(a.qemu) is None:
-        print("fw_check: SKIPPED processor-in-the-loop: %s not found (sh tools/deps.sh pil)" % a.qemu)
+    if shutil.which(a.qemu) is None or shutil.which(a.qemu_rv) is None:
+        print("fw_check: SKIPPED processor-in-the-loop: %s or %s not found (sh tools/deps.sh pil)"
+              % (a.qemu, a.qemu_rv))
     else:
-        jobs = []
+        with tempfile.TemporaryDirectory() as tmp:
+            boot_refuses(direct, tmp, mk, a.qemu)
+        runs = []
         for name, path in (("direct", direct), ("hashed", hashed)):
             for fmt in ("f32", "i16"):
-                cmd = [a.rlarm, "pil", "--tables", path, "--format", fmt, "--firmware",
-                       os.path.join(fw[name], fmt, "rlarm_fw.elf"), "--qemu", a.qemu]
-                jobs.append((name, fmt, subprocess.Popen(cmd, stdout=subprocess.PIPE,
-                                                          stderr=subprocess.STDOUT, text=True)))
-                if len(jobs) % 2 == 0:  # two at a time: the machine has two cores
-                    for j in jobs[-2:]:
-                        j[2].wait()
-        for name, fmt, p in jobs:
+                runs.append(("MPS2 AN386", name, path, fmt, "mps2-an386", a.qemu, fmt, []))
+        short = ["--starts", str(PIL_SHORT)]
+        runs.append(("STM32F405", "direct", direct, "f32", "netduinoplus2", a.qemu, "stm32-f32", short))
+        runs.append(("STM32F405", "hashed", hashed, "i16", "netduinoplus2", a.qemu, "stm32-i16", short))
+        runs.append(("RISC-V virt", "direct", direct, "f32", "virt", a.qemu_rv, "rv", short))
+        jobs = []
+        for board, name, path, fmt, machine, qemu, sub, extra in runs:
+            cmd = [a.rlarm, "pil", "--tables", path, "--format", fmt, "--machine", machine,
+                   "--firmware", os.path.join(fw[name], sub, "rlarm_fw.elf"), "--qemu", qemu] + extra
+            jobs.append(("%s, %s tables, %s" % (board, name, fmt),
+                         subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                          text=True)))
+            if len(jobs) % 2 == 0:  # two at a time: the machine has two cores
+                for j in jobs[-2:]:
+                    j[1].wait()
+        for what, p in jobs:
             out, _ = p.communicate()
             print(out.rstrip())
-            check(p.returncode == 0, "PIL agreement, %s tables, %s" % (name, fmt))
+            check(p.returncode == 0, "PIL agreement, " + what)
     if FAILS:
         print("fw_check: %d FAILED" % len(FAILS))
         sys.exit(1)

@@ -3,7 +3,11 @@
 
     fw_report.py size  DIR            flash / RAM of DIR/rlarm_fw.elf, tables apart
     fw_report.py stack DIR FUNC       worst-case stack of FUNC from the .ci call graphs
-    fw_report.py bench DIR --qemu Q   instructions per ctrl_step under qemu
+    fw_report.py bench DIR --qemu Q [--machine M]
+                                      instructions per ctrl_step under qemu -M M
+                                      (mps2-an386, netduinoplus2, virt); on
+                                      netduinoplus2 also the estimated STM32F405
+                                      cycles, on virt also minstret
 
 Stack: every object was compiled with -fstack-usage -fcallgraph-info=su, so each
 .ci file lists its functions' frames ("N bytes (static)") and their calls; the
@@ -16,6 +20,20 @@ executed), the host sends "B n" (n steps at pseudo-random states inside the
 accepted box); every logged PC between entering bench_begin and entering
 bench_end that lies in ctrl_step or a function it calls (the .ci call graph) is
 one executed instruction of the step, its return included.
+
+Cycles on the STM32F405 at 168 MHz (netduinoplus2 images): an ESTIMATE, because
+qemu is not cycle-accurate and does not model the DWT (CYCCNT reads 0 there).
+The traced instructions of the longest step are costed with the Cortex-M4
+Technical Reference Manual's cycle counts (r0p1, 3.3.1; FPU 7.2.3): data
+processing, MUL, IT 1; LDR, STR, VLDR, VSTR 2; LDRD, STRD 3; LDM, STM, PUSH,
+POP, VPUSH, VPOP 1 + N registers; MLA, VMLA 3 (MLA 2); SDIV, UDIV 12 (worst);
+VDIV, VSQRT 14; a taken branch 1 + P, P the pipeline refill (1 to 3 cycles).
+Flash at 5 wait states (RM0090 table 10, 150 < HCLK <= 168 MHz) adds 5 cycles to
+each flash read that misses the ART accelerator. The low estimate: P = 1, code
+and literal pools in the ART caches, every table read (K per joint, random
+cells) a miss. The high one: P = 3, every literal load and every 16-byte code
+line of the step a miss as well (a cold cache, as after the main loop has run
+other code between two ticks).
 """
 
 import argparse
@@ -26,6 +44,13 @@ import sys
 import tempfile
 
 ARM = "arm-none-eabi-"
+RV = "riscv64-unknown-elf-"
+# qemu machine -> (qemu options, tools prefix)
+MACHINES = {"mps2-an386": (["-M", "mps2-an386"], ARM),
+            "netduinoplus2": (["-M", "netduinoplus2"], ARM),
+            "virt": (["-M", "virt", "-bios", "none", "-icount", "shift=0"], RV)}
+F405_HZ = 168e6
+F405_WS = 5
 # Targets of the issue: greedy step instructions with float tables, flash of the
 # int16 Case 2 controller, RAM with stack without learning.
 TARGET_INSNS = 250
@@ -33,8 +58,15 @@ TARGET_FLASH_I16 = 96 * 1024
 TARGET_RAM = 2 * 1024
 
 
+def prefix(elf):
+    """The tools prefix for elf: Arm, or RISC-V (ELF e_machine 243)."""
+    with open(elf, "rb") as fh:
+        head = fh.read(20)
+    return RV if int.from_bytes(head[18:20], "little") == 243 else ARM
+
+
 def sections(elf):
-    out = subprocess.run([ARM + "size", "-A", elf], check=True, capture_output=True, text=True).stdout
+    out = subprocess.run([prefix(elf) + "size", "-A", elf], check=True, capture_output=True, text=True).stdout
     s = {}
     for line in out.splitlines():
         p = line.split()
@@ -44,7 +76,7 @@ def sections(elf):
 
 
 def symbols(elf):
-    out = subprocess.run([ARM + "nm", "-S", "--size-sort", elf], check=True, capture_output=True,
+    out = subprocess.run([prefix(elf) + "nm", "-S", "--size-sort", elf], check=True, capture_output=True,
                          text=True).stdout
     syms = {}
     for line in out.splitlines():

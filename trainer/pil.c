@@ -33,12 +33,14 @@
 static void usage(void)
 {
     puts("usage: rlarm pil [--tables FILE] [--format f32|i16] [--firmware ELF] [--qemu PATH]\n"
-         "                 [--machine mps2-an386|netduinoplus2|virt] [--csv] [--scenario FILE]\n"
+         "                 [--machine mps2-an386|netduinoplus2|virt] [--starts N] [--csv]\n"
+         "                 [--scenario FILE]\n"
          "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with FILE's tables\n"
          "(default runs/last/tables.bin) in float32 or int16 from the fixed start set, on\n"
          "the host. With --firmware, also runs ELF under qemu (--qemu, default\n"
          "qemu-system-arm; -M --machine, default mps2-an386) in closed loop and requires\n"
-         "the same outcome, steps and torque bits at every start.\n"
+         "the same outcome, steps and torque bits at every start. --starts N: only the\n"
+         "first N starts of the set (a shorter fixed run).\n"
          "--csv prints one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts\n"
          "(flash_bytes: the mu1 and mu2 tables).");
 }
@@ -314,6 +316,7 @@ int cmd_pil(int argc, char **argv)
     const char *tables = "runs/last/tables.bin", *format = "f32", *elf = NULL;
     const char *qemu = "qemu-system-arm", *scn_path = NULL;
     int csv = 0, machine = 0;
+    long max_starts = EVAL_MAX_STARTS;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = NULL;
         if (!strcmp(a, "--help")) {
@@ -333,6 +336,9 @@ int cmd_pil(int argc, char **argv)
             elf = v;
         } else if (!strcmp(a, "--qemu")) {
             qemu = v;
+        } else if (!strcmp(a, "--starts")) {
+            if (cli_long(CMD, "--starts", v, 1, EVAL_MAX_STARTS, &max_starts) != 0)
+                return EXIT_BADARG;
         } else if (!strcmp(a, "--machine")) {
             const int nm = (int)(sizeof machines / sizeof machines[0]);
             for (machine = 0; machine < nm && strcmp(v, machines[machine].name) != 0; machine++)
@@ -384,7 +390,7 @@ int cmd_pil(int argc, char **argv)
         return cli_error(CMD, "%s: ctrl_init refused the tables (%d)", tables, rc);
 
     cspace_build(&map, &scn);
-    const int n = eval_starts(&scn, &map, 0, 1ul, starts, EVAL_MAX_STARTS);
+    const int n = eval_starts(&scn, &map, 0, 1ul, starts, (int)max_starts);
     ctx.max_steps = scn.max_steps;
     ctx.rec = calloc((size_t)n * (size_t)scn.max_steps * 3u, sizeof *ctx.rec);
     if (!ctx.rec)

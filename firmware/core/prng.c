@@ -3,6 +3,16 @@
 
 #include <math.h>
 
+/* The square root, correctly rounded by IEEE 754 everywhere. GCC's builtin, because
+ * the firmware is built -ffreestanding (no builtins implied): with the firmware's
+ * -fno-math-errno it is the FPU's one instruction, never libm's sqrtf, which would
+ * link newlib's __errno and impure_data into the image. */
+#if defined(__GNUC__)
+#define SQRTF(x) __builtin_sqrtf(x)
+#else
+#define SQRTF(x) sqrtf(x)
+#endif
+
 #define PCG_MULT 6364136223846793005ull
 
 void prng_seed(prng_t *g, uint64_t seed, uint64_t stream)
@@ -76,7 +86,7 @@ float prng_gauss(prng_t *g)
         v = 2.0f * prng_uniform(g) - 1.0f;
         s = u * u + v * v;
     } while (s >= 1.0f || s == 0.0f);
-    const float m = sqrtf(-2.0f * prng_logf(s) / s);
+    const float m = SQRTF(-2.0f * prng_logf(s) / s);
     g->spare = v * m;
     g->has_spare = 1u;
     return u * m;

@@ -17,8 +17,9 @@ static unsigned bits(float f)
 int main(void)
 {
     const ctrl_tables_t *t = &rlarm_tables;
-    printf("layout %u %u %u %08x %08x\n", (unsigned)t->size, (unsigned)t->hashed,
-           (unsigned)t->format, (unsigned)RLARM_TABLES_LAYOUT_ID, (unsigned)RLARM_TABLES_SRC_CRC32);
+    printf("layout %u %u %u %08x %08x %08x %u %08x\n", (unsigned)t->size, (unsigned)t->hashed,
+           (unsigned)t->format, (unsigned)RLARM_TABLES_LAYOUT_ID, (unsigned)RLARM_TABLES_SRC_CRC32,
+           (unsigned)t->crc32, (unsigned)RLARM_TABLES_DT_US, bits(t->dt));
     for (int f = 0; f < RLARM_FUNCS; f++) {
         if (t->format == CTRL_FMT_F32 && t->f32[f]) {
             printf("f32 %d", f);
@@ -35,8 +36,9 @@ int main(void)
     ctrl_instance_t c;
     ctrl_limits_t lim;
     ctrl_limits_default(&lim);
-    if (ctrl_init(&c, t, &lim) != CTRL_OK) {
-        puts("init failed");
+    const int rc = ctrl_init(&c, t, &lim);
+    if (rc != CTRL_OK) {
+        printf("init failed %d\n", rc);
         return 1;
     }
     unsigned u[4];
