@@ -155,17 +155,26 @@ pil: $(BUILD)/rlarm $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf
 	    --firmware $(FW)/rv/rlarm_fw.elf --qemu $(QEMU_RV) $(PIL_ARGS)
 
 # ---- benchmark --------------------------------------------------------------------
-# Instructions per step: qemu runs the f32 image with one guest instruction per
+# Instructions per step: qemu runs each image with one guest instruction per
 # translation block and logs every block it executes (-singlestep -d exec,nochain);
 # tools/fw_report.py counts the logged instructions between the bench_begin and
-# bench_end markers around each ctrl_step call (exact, not sampled).
+# bench_end markers around each ctrl_step call (exact, not sampled). On the
+# STM32F405 images it also estimates the part's cycles (168 MHz, 5 flash wait
+# states: an estimate, qemu is not cycle-accurate); on RISC-V it reads minstret.
 BENCH_STEPS ?= 200
 BENCH_EXTRA += bench-fw
-bench-fw: $(FW_ELFS) | deps-pil
+bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf | deps-pil
 	@for v in $(FW_VARIANTS); do \
+	    echo "== MPS2 AN386, $$v"; \
 	    $(PYTHON) tools/fw_report.py bench $(FW)/$$v --qemu $(QEMU_ARM) --steps $(BENCH_STEPS) \
 	        --format $$v || exit 1; \
-	done
+	    echo "== STM32F405, $$v"; \
+	    $(PYTHON) tools/fw_report.py bench $(FW)/stm32-$$v --qemu $(QEMU_ARM) --machine netduinoplus2 \
+	        --header $(FW)/$$v --steps $(BENCH_STEPS) --format $$v || exit 1; \
+	done; \
+	echo "== RISC-V virt, f32"; \
+	$(PYTHON) tools/fw_report.py bench $(FW)/rv --qemu $(QEMU_RV) --machine virt --header $(FW)/f32 \
+	    --steps $(BENCH_STEPS) --format f32
 
 # ---- table-size study -------------------------------------------------------------
 # Case 2 trained into 20736 (direct), 16384, 8192 and 4096 cells; the greedy

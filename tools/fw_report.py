@@ -161,6 +161,89 @@ def cmd_stack(a):
     return s
 
 
+def run_bench(a, elf, log):
+    """Run elf under qemu with the exec trace in log, send "B n" once the banner
+    is out (a UART drops what comes before it is enabled); the BENCH reply."""
+    opts, _ = MACHINES[a.machine]
+    cmd = [a.qemu] + opts + ["-display", "none", "-monitor", "none", "-serial", "stdio",
+                             "-semihosting-config", "enable=on,target=native", "-singlestep",
+                             "-d", "exec,nochain", "-D", log, "-kernel", elf]
+    p = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    banner = p.stdout.readline()
+    if not banner.startswith("RLARM-PIL"):
+        p.kill()
+        raise SystemExit("fw_report: no banner from %s: %r" % (elf, banner))
+    p.stdin.write("B %x\nQ\n" % a.steps)
+    p.stdin.flush()
+    reply = p.stdout.readline().split()
+    out, err = p.communicate(timeout=600)
+    if p.returncode != 0 or reply[:1] != ["BENCH"]:
+        raise SystemExit("fw_report: qemu failed (%d): %s %s %s" % (p.returncode, reply, out, err))
+    return [int(v, 16) for v in reply[1:]]
+
+
+def disassembly(elf):
+    """pc -> (size in bytes, mnemonic, operands) of every instruction of elf."""
+    out = subprocess.run([prefix(elf) + "objdump", "-d", elf], check=True, capture_output=True,
+                         text=True).stdout
+    insn = {}
+    line_re = re.compile(r"^\s*([0-9a-f]+):\t((?:[0-9a-f]{4} ?)+)\s*\t(\S+)\s*(.*)$")
+    for line in out.splitlines():
+        m = line_re.match(line)
+        if m:
+            size = 2 * len(m.group(2).split())
+            insn[int(m.group(1), 16)] = (size, m.group(3), m.group(4))
+    return insn
+
+
+def m4_cycles(op, args, taken, refill):
+    """Cortex-M4 cycles of one instruction (module docstring), its flash wait
+    states apart; taken: a branch that changed the flow."""
+    op = op.split(".")[0]
+    nregs = args.count(",") + 1 if "{" in args else 0
+    if "{" in args:
+        nregs = len(args[args.index("{") + 1:args.index("}")].split(","))
+    if op in ("push", "pop", "ldmia", "stmia", "ldm", "stm", "stmdb", "ldmdb", "vpush", "vpop",
+              "vldmia", "vstmia", "vldmdb", "vstmdb"):
+        return 1 + nregs + (refill if "pc" in args and op.startswith(("pop", "ldm")) else 0)
+    if op in ("ldrd", "strd"):
+        return 3
+    if op.startswith(("ldr", "str", "vldr", "vstr")):
+        return 2 + (refill if op.startswith("ldr") and args.startswith("pc") else 0)
+    if op in ("sdiv", "udiv"):
+        return 12
+    if op in ("vdiv", "vsqrt") or op.startswith(("vdiv", "vsqrt")):
+        return 14
+    if op in ("mla", "mls"):
+        return 2
+    if op.startswith(("vmla", "vmls", "vfma", "vfms", "vnmla", "vnmls")):
+        return 3
+    if op.startswith(("b", "cb")) and not op.startswith(("bic", "bfi", "bfc")):
+        return 1 + (refill if taken else 0)
+    return 1
+
+
+def estimate_f405(trace, insn, table_reads):
+    """(low, high) estimated STM32F405 cycles of one traced step: see the module
+    docstring."""
+    est = []
+    for refill, cold in ((1, False), (3, True)):
+        cyc, lits, lines = 0, 0, set()
+        for i, pc in enumerate(trace):
+            size, op, args = insn[pc]
+            nxt = trace[i + 1] if i + 1 < len(trace) else None
+            taken = nxt is not None and nxt != pc + size
+            cyc += m4_cycles(op, args, taken, refill)
+            lits += "[pc" in args.replace(" ", "")
+            lines.add(pc // 16)
+        cyc += F405_WS * table_reads
+        if cold:
+            cyc += F405_WS * (lits + len(lines))
+        est.append(cyc)
+    return est[0], est[1]
+
+
 def cmd_bench(a):
     d = a.dir
     elf = os.path.join(d, "rlarm_fw.elf")
@@ -169,13 +252,7 @@ def cmd_bench(a):
     end = syms["bench_end"][0] & ~1
     with tempfile.TemporaryDirectory() as tmp:
         log = os.path.join(tmp, "exec.log")
-        cmd = [a.qemu, "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-serial", "stdio",
-               "-semihosting-config", "enable=on,target=native", "-singlestep",
-               "-d", "exec,nochain", "-D", log, "-kernel", elf]
-        inp = "B %x\nQ\n" % a.steps
-        r = subprocess.run(cmd, input=inp, capture_output=True, text=True, timeout=600)
-        if r.returncode != 0 or "BENCH" not in r.stdout:
-            raise SystemExit("fw_report: qemu failed (%d): %s %s" % (r.returncode, r.stdout, r.stderr))
+        reply = run_bench(a, elf, log)
         pcre = re.compile(r"Trace \d+: 0x[0-9a-f]+ \[[0-9a-f]+/([0-9a-f]+)/")
         # Only PCs inside the step's own call tree count (not the bench loop's glue).
         frames, edges = callgraph(d)
@@ -186,7 +263,7 @@ def cmd_bench(a):
                 tree.add(f)
                 todo.extend(edges.get(f, ()))
         ranges = [(v[0] & ~1, (v[0] & ~1) + v[1]) for k, v in syms.items() if k in tree]
-        counts, inside, n = [], False, 0
+        traces, inside, cur = [], False, []
         with open(log) as fh:
             for line in fh:
                 m = pcre.search(line)
@@ -194,15 +271,15 @@ def cmd_bench(a):
                     continue
                 pc = int(m.group(1), 16)
                 if pc == begin:
-                    inside, n = True, 0
+                    inside, cur = True, []
                 elif pc == end and inside:
-                    counts.append(n)
+                    traces.append(cur)
                     inside = False
                 elif inside and any(lo <= pc < hi for lo, hi in ranges):
-                    n += 1
-    if len(counts) != a.steps:
-        raise SystemExit("fw_report: counted %d steps, expected %d" % (len(counts), a.steps))
-    insns = counts
+                    cur.append(pc)
+    if len(traces) != a.steps:
+        raise SystemExit("fw_report: counted %d steps, expected %d" % (len(traces), a.steps))
+    insns = [len(t) for t in traces]
     z = sizes(d)
     frames, edges = callgraph(d)
     stack, _ = worst_stack(frames, edges, "ctrl_step")
@@ -215,6 +292,22 @@ def cmd_bench(a):
           "ctrl_step stack %d bytes, instance %d bytes" %
           (a.format, z["flash"], z["flash"] / 1024, z["tables"], z["ram"], z["data"], z["bss"],
            z["stack"], stack, z["ctrl"]))
+    cmin, cmax = reply[2], reply[3]
+    if a.machine == "virt":
+        print("%s: minstret around each step (with the counter reads and the bench_begin/"
+              "bench_end calls): min %d max %d" % (a.format, cmin, cmax))
+    else:
+        print("%s: DWT CYCCNT around each step: min %d max %d (qemu does not model the DWT)"
+              % (a.format, cmin, cmax))
+    if a.machine == "netduinoplus2":
+        insn = disassembly(elf)
+        k = int(re.search(r"#define RLARM_TABLES_K (\d+)u",
+                          open(os.path.join(a.header, "rlarm_tables_gen.h")).read()).group(1))
+        longest = max(traces, key=len)
+        lo, hi = estimate_f405(longest, insn, 2 * k)
+        print("%s: STM32F405 at 168 MHz, 5 flash wait states: ESTIMATED %d..%d cycles per step "
+              "(%.2f..%.2f us), from the traced instructions and the Cortex-M4 cycle table, "
+              "not measured" % (a.format, lo, hi, 1e6 * lo / F405_HZ, 1e6 * hi / F405_HZ))
     bad = []
     if a.format == "f32" and not ok_insn:
         bad.append("instructions %d > %d" % (max(insns), TARGET_INSNS))
@@ -240,7 +333,12 @@ def main():
     p.add_argument("--qemu", default="qemu-system-arm")
     p.add_argument("--steps", type=int, default=200)
     p.add_argument("--format", default="f32")
+    p.add_argument("--machine", default="mps2-an386", choices=sorted(MACHINES))
+    p.add_argument("--header", help="the directory of the image's rlarm_tables_gen.h "
+                   "(default: DIR)")
     a = ap.parse_args()
+    if a.cmd == "bench" and not a.header:
+        a.header = a.dir
     if a.cmd == "size":
         cmd_size(a)
     elif a.cmd == "stack":

@@ -7,5 +7,5 @@ SECTIONS
     .text : { *(.text.start) *(.text .text.*) *(.rodata .rodata.* .srodata .srodata.*) } > RAM
     .data : { *(.data .data.*) __global_pointer$ = . + 0x800; *(.sdata .sdata.*) } > RAM
     .bss (NOLOAD) : ALIGN(4) { __bss_start = .; *(.sbss .sbss.* .bss .bss.* COMMON) . = ALIGN(4); __bss_end = .; } > RAM
-    .stack (NOLOAD) : ALIGN(16) { __stack_bottom = .; . += 2048; __stack_top = .; } > RAM
+    .stack (NOLOAD) : ALIGN(16) { __stack_bottom = .; . += 1024; __stack_top = .; } > RAM
 }
