@@ -6,8 +6,11 @@
 The header holds const arrays (flash) of the chosen functions (mu1, mu2 always; V
 for monitoring; sigma too with "all", which on-line learning needs), one
 ctrl_tables_t descriptor `rlarm_tables` pointing at them (include/rlarm_ctrl.h),
-and the CMAC layout, the source file's CRC-32 and the training run's seed and
-configuration as macros. Static assertions stop the build when the header does not
+and the CMAC layout, the source file's CRC-32, the arrays' CRC-32
+(RLARM_TABLES_ARRAYS_CRC32, the descriptor's crc32: ctrl_init refuses arrays that do
+not match it), the trained control period (RLARM_TABLES_DT in s, RLARM_TABLES_DT_US
+for timers, the descriptor's dt) and the training run's seed and configuration as
+macros. Static assertions stop the build when the header does not
 match the firmware's rlarm_config.h (K, joints, capacity), when its layout is not
 self-consistent (direct size = K * prod(Q), hashed size a power of two), or when
 the build pins another layout with -DRLARM_EXPECT_LAYOUT_ID=0x....
