@@ -59,6 +59,8 @@ int stm32_clock_init(void)
                 FLASH_ACR_ICEN | FLASH_ACR_DCEN;
     if (wait_for(&FLASH_ACR, 7u, STM32F405_FLASH_WS) != 0)
         return -1;
-    RCC_CFGR = RCC_CFGR_HPRE_DIV1 | RCC_CFGR_PPRE1_DIV4 | RCC_CFGR_PPRE2_DIV2 | RCC_CFGR_SW_PLL;
+    /* the bus dividers first, so that no bus runs above its limit at the switch */
+    RCC_CFGR = RCC_CFGR_HPRE_DIV1 | RCC_CFGR_PPRE1_DIV4 | RCC_CFGR_PPRE2_DIV2;
+    RCC_CFGR |= RCC_CFGR_SW_PLL;
     return wait_for(&RCC_CFGR, RCC_CFGR_SWS_Msk, RCC_CFGR_SWS_PLL);
 }
