@@ -1,8 +1,9 @@
 /* math.h - the few <math.h> names the freestanding core uses, as GCC builtins, for
  * a RISC-V toolchain installed without a C library (Debian's riscv64-unknown-elf
- * gcc has no newlib). isfinite and sqrtf become instructions; expf and logf stay
- * calls, which only the on-line learner and the reward make: the link-only build
- * links the greedy controller, which needs neither. */
+ * gcc has no newlib). isfinite, sqrtf and fabsf become instructions (sqrtf with
+ * -fno-math-errno); expf and logf stay calls, which only the reward makes: the
+ * images link the greedy controller, the PIL server and the determinism probe,
+ * which need neither. */
 #ifndef RLARM_RV_MATH_H
 #define RLARM_RV_MATH_H
 #define isfinite(x) __builtin_isfinite(x)
