@@ -122,6 +122,8 @@ typedef struct {
     const char *tables, *elf, *qemu, *scenario; /* --tables, --firmware, --qemu, --scenario */
     int format;                                 /* --format: index in formats[] */
     int csv;                                    /* --csv */
+    int machine;                                /* --machine: index in pil_machines */
+    uint32_t starts;                            /* --starts: the first N starts only */
     uint32_t learn;                             /* --learn: trials of on-line learning, or 0 */
     const char *adapt;                          /* --adapt: the scenario the arm learns on */
 } pil_opts_t;
@@ -139,6 +141,10 @@ static const cli_opt_t pil_opts[] = {
      "also run ELF under qemu in closed loop: processor in the loop"},
     {"--qemu", CLI_STRING, "PATH", O(qemu), 0, 4096, 0, NULL, NULL, 0,
      "the qemu to run (default qemu-system-arm)"},
+    {"--machine", CLI_ENUM, NULL, O(machine), 0, 0, 0, pil_machines, "--firmware", 0,
+     "qemu's board for the image: MPS2 AN386, STM32F405, RISC-V virt (default mps2-an386)"},
+    {"--starts", CLI_UINT, "N", O(starts), 1, EVAL_MAX_STARTS, 0, NULL, NULL, 0,
+     "only the first N starts of the fixed set (a shorter fixed run; default all)"},
     {"--csv", CLI_FLAG, NULL, O(csv), 0, 0, 0, NULL, NULL, 0,
      "print one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts"},
     {"--scenario", CLI_STRING, "FILE", O(scenario), 0, 4096, 0, NULL, NULL, 0,
@@ -154,7 +160,7 @@ const cli_cmd_t cli_pil = {
     CMD, "the firmware's controller in closed loop (host, or qemu: PIL)",
     "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with the tables in\n"
     "float32 or int16 from the fixed start set, on the host. With --firmware, also runs\n"
-    "ELF under qemu-system-arm -M mps2-an386 in closed loop and requires the same\n"
+    "ELF under qemu (-M --machine) in closed loop and requires the same\n"
     "outcome, steps and torque bits at every start. --csv's flash_bytes: the mu1 and mu2\n"
     "tables. --learn N runs ctrl_learn_step over N trials instead (rlarm_ctrl.h), from\n"
     "random starts, printing the outcomes per 100 trials; with --firmware (a learn image)\n"
@@ -163,7 +169,8 @@ const cli_cmd_t cli_pil = {
 
 int cmd_pil(int argc, char **argv)
 {
-    pil_opts_t o = {"runs/last/tables.bin", NULL, "qemu-system-arm", NULL, 0, 0, 0, NULL};
+    pil_opts_t o = {"runs/last/tables.bin", NULL, "qemu-system-arm", NULL, 0, 0, 0,
+                    EVAL_MAX_STARTS, 0, NULL};
     const int prc = cli_parse(&cli_pil, argc, argv, &o, NULL);
     if (prc != 0)
         return cli_exit(prc);
@@ -183,7 +190,8 @@ int cmd_pil(int argc, char **argv)
         arm = scn;
         if (o.adapt && scn_load(&arm, o.adapt, err, sizeof err) != 0)
             return cli_error(CMD, "%s", err);
-        const pil_learn_t l = {CMD, tables, &meta, weights, &arm, (int)o.learn, 100, 1ul, elf, qemu};
+        const pil_learn_t l = {CMD,         tables, &meta, weights, &arm, (int)o.learn, 100, 1ul,
+                               elf,         qemu,   o.machine};
         return pil_learn(&l);
     }
 
@@ -209,7 +217,7 @@ int cmd_pil(int argc, char **argv)
                          ctrl_status_name(rc));
 
     cspace_build(&map, &scn);
-    const int n = eval_starts(&scn, &map, 0, 1ul, starts, EVAL_MAX_STARTS);
+    const int n = eval_starts(&scn, &map, 0, 1ul, starts, (int)o.starts);
     ctx.max_steps = scn.max_steps;
     ctx.rec = calloc((size_t)n * (size_t)scn.max_steps * 3u, sizeof *ctx.rec);
     if (!ctx.rec)
@@ -247,7 +255,7 @@ int cmd_pil(int argc, char **argv)
     }
 
     /* Processor in the loop. */
-    const int src = pil_link_start(&ctx.link, qemu, elf);
+    const int src = pil_link_start(&ctx.link, qemu, o.machine, elf);
     if (src != PIL_OK)
         return cli_fail(CMD, 1, "cannot start %s: %s", qemu, pil_strerror(src));
     char line[256];

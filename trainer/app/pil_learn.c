@@ -91,7 +91,7 @@ int pil_learn(const pil_learn_t *o)
         ctrl_learn_init(&c.ctrl, &p, ram, CTRL_LEARN_SEED) != CTRL_OK)
         return cli_error(o->cmd, "%s: the controller refused the tables", o->tables);
     if (o->elf) {
-        if (pil_link_start(&c.link, o->qemu, o->elf) != 0)
+        if (pil_link_start(&c.link, o->qemu, o->machine, o->elf) != 0)
             return cli_error(o->cmd, "cannot start %s", o->qemu), 1;
         c.pil = 1;
         if (check_banner(&c, o) != 0) {

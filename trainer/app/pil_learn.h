@@ -32,6 +32,7 @@ typedef struct {
     unsigned long seed;       /* of the random starts */
     const char *elf;          /* a learn image, or NULL for the host alone */
     const char *qemu;         /* qemu-system-arm */
+    int machine;              /* index in pil_machines */
 } pil_learn_t;
 
 /* Run it; 0 when every check passed, 1 on a mismatch, another code on a failed link. */

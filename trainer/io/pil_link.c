@@ -117,7 +117,17 @@ static int parse_hex_fields(const char *line, const char *prefix, const char *co
     return *p == '\0' || *p == '\n' || *p == ' ' ? 0 : -1;
 }
 
-int pil_link_start(pil_link_t *l, const char *qemu, const char *elf)
+/* The qemu boards of the ports (firmware/port/): -M and the options each needs, in
+ * the order of pil_machines. netduinoplus2: virtual time from the instruction count
+ * (1 ns each) and idle time skipped, so that waiting for the 50 Hz control tick
+ * costs no wall time (the image steps in its timer interrupt). virt: no firmware
+ * but the image. */
+const char *const pil_machines[] = {"mps2-an386", "netduinoplus2", "virt", NULL};
+static const struct {
+    const char *opt, *val;
+} machine_opts[] = {{NULL, NULL}, {"-icount", "shift=0,sleep=off"}, {"-bios", "none"}};
+
+int pil_link_start(pil_link_t *l, const char *qemu, int machine, const char *elf)
 {
     int in[2], out[2];
     signal(SIGPIPE, SIG_IGN);
@@ -135,9 +145,11 @@ int pil_link_start(pil_link_t *l, const char *qemu, const char *elf)
         close(in[1]);
         close(out[0]);
         close(out[1]);
-        execlp(qemu, qemu, "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-serial",
-               "stdio", "-semihosting-config", "enable=on,target=native", "-kernel", elf,
-               (char *)NULL);
+        const char *args[] = {qemu, "-M", pil_machines[machine], "-display", "none", "-monitor",
+                              "none", "-serial", "stdio", "-semihosting-config",
+                              "enable=on,target=native", "-kernel", elf,
+                              machine_opts[machine].opt, machine_opts[machine].val, NULL};
+        execvp(qemu, (char *const *)(uintptr_t)args);
         _exit(127); /* the parent sees no banner and a failed exit */
     }
     close(in[0]);

@@ -1,8 +1,8 @@
 /*
- * pil_link.h - the host end of the processor-in-the-loop link: qemu-system-arm
- * -M mps2-an386 runs a firmware image with its UART0 on qemu's stdio (our pipes).
+ * pil_link.h - the host end of the processor-in-the-loop link: qemu runs a firmware
+ * image (pil_machines: one per board port) with its UART on qemu's stdio (our pipes).
  *
- * The protocol (firmware/port/mps2-an386/pil_main.c), one line each way:
+ * The protocol (firmware/pil/pil.c), one line each way:
  *   firmware: "RLARM-PIL 1 fmt=F layout=L crc=C size=N ..." once at start (hex)
  *   host "R"                 -> "OK"             a new trial (ctrl_reset)
  *   host "S x0 x1 x2 x3"     -> "T tau0 tau1 flags"   one control step: the hex of
@@ -46,8 +46,13 @@ typedef struct {
     uint32_t format, layout_id, crc, size; /* ctrl table format, pil_layout_id, file CRC, cells */
 } pil_banner_t;
 
-/* Start qemu on image elf (SIGPIPE ignored from here on). PIL_OK or PIL_E_START. */
-int pil_link_start(pil_link_t *l, const char *qemu, const char *elf);
+/* The qemu machines of the ports, NULL-terminated: mps2-an386 (the default),
+ * netduinoplus2 (STM32F405), virt (RISC-V). */
+extern const char *const pil_machines[];
+
+/* Start qemu -M pil_machines[machine] on image elf (SIGPIPE ignored from here on).
+ * 0, or PIL_E_START. */
+int pil_link_start(pil_link_t *l, const char *qemu, int machine, const char *elf);
 
 /* Read the banner into b; the line read is left in line (cap bytes). PIL_OK,
  * PIL_E_SILENT, or PIL_E_PROTOCOL when the line is not a banner. */
