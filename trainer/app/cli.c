@@ -2,6 +2,8 @@
  * option tables (see cli.h). */
 #include "app/cli.h"
 
+#include "io/numlist.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -101,14 +103,6 @@ static void allowed_text(const cli_opt_t *o, char *buf, size_t cap)
     }
 }
 
-/* strtod over the whole of text (no trailing junk, no empty string). */
-static int full_double(const char *text, char **end, double *out)
-{
-    errno = 0;
-    *out = strtod(text, end);
-    return *end != text && errno == 0 && isfinite(*out);
-}
-
 /* The value text into the destination. 0, or -1 when it is not allowed. */
 static int store(const cli_opt_t *o, const char *v, char *dest)
 {
@@ -129,20 +123,18 @@ static int store(const cli_opt_t *o, const char *v, char *dest)
     }
     case CLI_DOUBLE: {
         double x;
-        if (!full_double(v, &end, &x) || *end != '\0' || x < o->lo || x > o->hi)
+        if (numlist_parse(v, 1, 0, &x) != 0 || x < o->lo || x > o->hi)
             return -1;
         *(double *)d = x;
         return 0;
     }
     case CLI_DOUBLES: {
-        double x[8];
-        const char *p = v;
-        for (int k = 0; k < o->count && k < 8; k++) {
-            if (!full_double(p, &end, &x[k]) || x[k] < o->lo || x[k] > o->hi ||
-                *end != (k + 1 < o->count ? ',' : '\0'))
+        double x[CLI_MAX_COUNT] = {0};
+        if (o->count < 1 || o->count > CLI_MAX_COUNT || numlist_parse(v, o->count, 0, x) != 0)
+            return -1;
+        for (int k = 0; k < o->count; k++)
+            if (x[k] < o->lo || x[k] > o->hi)
                 return -1;
-            p = end + 1;
-        }
         memcpy(d, x, sizeof x[0] * (size_t)o->count);
         return 0;
     }

@@ -17,6 +17,7 @@
 #include <stdio.h>
 
 #define EXIT_BADARG 2
+#define CLI_MAX_COUNT 8 /* numbers in one CLI_DOUBLES value, at most */
 
 /* What an option's value is, and the type of its destination field. */
 typedef enum {
@@ -35,7 +36,7 @@ typedef struct {
     const char *value;          /* the value's name in the usage ("N", "FILE"); NULL: FLAG, ENUM */
     size_t offset;              /* destination: offsetof(the command's options struct, field) */
     double lo, hi;              /* INT, UINT, DOUBLE(S): allowed range; STRING: at most hi chars */
-    int count;                  /* DOUBLES: how many numbers */
+    int count;                  /* DOUBLES: how many numbers, 1..CLI_MAX_COUNT */
     const char *const *choices; /* ENUM: the allowed values, NULL-terminated */
     const char *needs;          /* an option this one needs beside it, or NULL */
     int required;               /* 1: the command needs this option */

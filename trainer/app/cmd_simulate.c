@@ -15,6 +15,7 @@
 
 #include "sim/arm.h"
 #include "app/cli.h"
+#include "io/numlist.h"
 
 #define SIM_CMD "simulate"
 #define SIM_MAX_STEPS 1000000L
@@ -83,15 +84,9 @@ static int parse_torque_line(char *line, double tau[2])
     size_t n = strlen(line);
     while (n > 0 && (line[n - 1] == '\n' || line[n - 1] == '\r'))
         line[--n] = '\0';
-    for (int k = 0; k < 2; k++) {
-        char *end;
-        tau[k] = strtod(line, &end);
-        if (end == line || !isfinite(tau[k]) || fabs(tau[k]) > SIM_MAX_TORQUE ||
-            *end != (k == 0 ? ',' : '\0'))
-            return -1;
-        line = end + 1;
-    }
-    return 0;
+    if (numlist_parse(line, 2, 0, tau) != 0)
+        return -1;
+    return fabs(tau[0]) > SIM_MAX_TORQUE || fabs(tau[1]) > SIM_MAX_TORQUE ? -1 : 0;
 }
 
 /* Reads n torque pairs from path into tau (2 n doubles). 0, 1 (I/O) or 2 (bad file). */

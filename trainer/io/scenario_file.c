@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "io/crc32.h"
+#include "io/numlist.h"
 #include "sim/scenario_check.h"
 
 #define SCN_LINE_MAX 512
@@ -38,22 +39,14 @@ static char *trim(char *p)
 /* Exactly n comma-separated finite numbers in field f's range. */
 static int parse_numbers(char *text, int n, scn_field_t f, double *out, scn_fail_t *e)
 {
-    char *p = text;
-    for (int k = 0; k < n; k++) {
-        char *end;
-        errno = 0;
-        double v = strtod(p, &end);
-        while (*end == ' ' || *end == '\t')
-            end++;
-        if (end == p || errno != 0 || !isfinite(v) || *end != (k + 1 < n ? ',' : '\0'))
-            return scn_fail(e, f, 0, "'%s' is not %d comma-separated number%s in [%g, %g]", text,
-                        n, n > 1 ? "s" : "", scn_field_range[f].lo, scn_field_range[f].hi);
-        if (!scn_in_range(f, v))
-            return scn_fail(e, f, 0, "%.17g is not in the allowed range [%g, %g]", v,
-                        scn_field_range[f].lo, scn_field_range[f].hi);
-        out[k] = v;
-        p = end + 1;
-    }
+    const scn_range_t *r = &scn_field_range[f];
+    if (numlist_parse(text, n, 1, out) != 0)
+        return scn_fail(e, f, 0, "'%s' is not %d comma-separated number%s in [%g, %g]", text, n,
+                        n > 1 ? "s" : "", r->lo, r->hi);
+    for (int k = 0; k < n; k++)
+        if (!scn_in_range(f, out[k]))
+            return scn_fail(e, f, 0, "%.17g is not in the allowed range [%g, %g]", out[k], r->lo,
+                            r->hi);
     return 0;
 }
 
