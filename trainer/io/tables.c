@@ -122,8 +122,7 @@ const char *tbl_strerror(int status)
         [-TBL_E_NOMEM] = "TBL_E_NOMEM (out of memory)",
         [-TBL_E_FORMAT] = "TBL_E_FORMAT (not a tables file of this version, or truncated)",
         [-TBL_E_CRC] = "TBL_E_CRC (CRC-32 mismatch: corrupted)",
-        [-TBL_E_LAYOUT] = "TBL_E_LAYOUT (joints, K, functions, CMAC layout or size not this "
-                          "build's)",
+        [-TBL_E_LAYOUT] = "TBL_E_LAYOUT (joints, K, functions, layout or size not this build's)",
         [-TBL_E_VALUE] = "TBL_E_VALUE (a weight or header number out of range)",
         [-TBL_E_SCENARIO] = "TBL_E_SCENARIO (the scenario file is bad or not the tables')",
     };
