@@ -9,6 +9,7 @@
 #   make pil             closed loop: each image under qemu, the arm on the host
 #   make bench-fw        instructions per step, flash, RAM, stack against the targets
 #   make tablesize       Case 2 in 20736/16384/8192/4096 cells: success against flash
+#   make learn-adapt     the learn image adapting on-line to a moved D under qemu
 #   make check-fw        (part of make check) export round trip, CRC refusal, layout
 #                        mismatch, no hosted symbols, PIL agreement on every board
 #
@@ -65,7 +66,7 @@ FW_EXPORT_i16   := --format i16 --functions $(EXPORT_FUNCS)
 FW_EXPORT_learn := --format f32 --functions all
 FW_DEFS_learn   := -DRLARM_CTRL_LEARN=1
 
-.PHONY: export firmware firmware-learn firmware-riscv pil bench-fw check-fw check-fw-learn check-xtarget tablesize \
+.PHONY: export firmware firmware-learn firmware-riscv pil bench-fw check-fw check-fw-learn check-xtarget tablesize learn-adapt \
         deps-firmware deps-pil
 deps-firmware:
 	@$(DEPS) firmware
@@ -197,6 +198,28 @@ tablesize: $(BUILD)/rlarm
 	done
 	@mv $(TS_DIR)/tablesize.csv.tmp $(TS_DIR)/tablesize.csv
 	@column -s, -t $(TS_DIR)/tablesize.csv
+
+# ---- on-device adaptation -------------------------------------------------------------
+# The learn image (all five functions in float, hashed into LA_SIZES cells) starts from
+# Case 2 tables trained for the default D (seed SEED, 200 cycles) and learns on-line
+# for LA_TRIALS trials while the host simulates the arm with D moved 8 cm
+# (tools/scenarios/moved-dest.txt): successes per 100 trials from first to last, on
+# the host and under qemu, bit-equal, and the image's flash and RAM.
+LA_SIZES  ?= 2048 4096
+LA_TRIALS ?= 1000
+LA_DIR    := runs/adapt
+learn-adapt: $(BUILD)/rlarm | deps-firmware deps-pil
+	@set -e; for s in $(LA_SIZES); do \
+	    d=$(LA_DIR)/size$$s; mkdir -p $$d; \
+	    ./$(BUILD)/rlarm train --preset case2 --seed $(SEED) --cycles 200 --size $$s \
+	        --out $$d --force > $$d/train.log 2>&1 || { cat $$d/train.log; exit 1; }; \
+	    $(MAKE) --no-print-directory firmware-learn EXPORT_TABLES=$$d/tables.bin FW=$$d/fw \
+	        > $$d/fw.log 2>&1 || { cat $$d/fw.log; exit 1; }; \
+	    echo "== $$s cells: learn image $$(grep -E '^(flash|RAM)' $$d/fw.log | tr '\n' ';')"; \
+	    ./$(BUILD)/rlarm pil --tables $$d/tables.bin --learn $(LA_TRIALS) \
+	        --adapt tools/scenarios/moved-dest.txt --firmware $$d/fw/learn/rlarm_fw.elf \
+	        --qemu $(QEMU_ARM); \
+	done
 
 # ---- tests (make check) -------------------------------------------------------------
 # Small, quickly trained tables so that check does not depend on runs/: direct
