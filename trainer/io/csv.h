@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include "learn/eval.h"
+#include "learn/summary.h"
 #include "learn/train.h"
 
 /* The header line of log.csv, newline included. */
@@ -29,6 +30,20 @@ int csv_log_truncate(const char *path, uint32_t cycles, char *err, size_t errlen
 /* Write DIR's eval.csv: one row per start. 0, or -1 with a message in err. */
 int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t *res, int n,
                    char *err, size_t errlen);
+
+/* Read the training log at path into c[0..max): *n rows. Every row must be
+ * complete and its cycle number the next one. 0, or -1 with a message naming the
+ * line and column in err. */
+int csv_log_read(const char *path, summary_cycle_t *c, int max, int *n, char *err,
+                 size_t errlen);
+
+/* The header line of eval.csv, newline included. */
+#define CSV_EVAL_HEADER "start,theta1,theta2,label,outcome,steps,arrival_speed,torque_change\n"
+
+/* Read an eval.csv (as csv_eval_write writes it) into st and res [0..max): *n rows.
+ * 0, or -1 with a message naming the line and column in err. */
+int csv_eval_read(const char *path, eval_start_t *st, eval_result_t *res, int max, int *n,
+                  char *err, size_t errlen);
 
 /* The header line of a trace file, newline included. */
 extern const char csv_trace_header[];

@@ -59,7 +59,7 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
     for (int m = 0; m < 2; m++)
         n = add_start(s, map, motions[m].name, motions[m].th, out, n, max);
     prng_t g;
-    prng_seed(&g, seed, 77u);
+    prng_seed(&g, seed, EVAL_PRNG_STREAM);
     for (int r = 0; r < n_random && n < max; r++) {
         arm_state_t st;
         trainer_random_start(s, &g, &st);
@@ -67,6 +67,27 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
         n = add_start(s, map, name, st.th, out, n, max);
     }
     return n;
+}
+
+void eval_tally(const eval_start_t *st, const eval_result_t *res, int n, int only_reachable,
+                eval_tally_t *t)
+{
+    memset(t, 0, sizeof *t);
+    for (int i = 0; i < n; i++) {
+        if (only_reachable && st[i].label != CS_REACHABLE)
+            continue;
+        t->n++;
+        if (res[i].outcome == RL_EV_SUCCESS) {
+            t->success++;
+            t->steps += res[i].steps;
+            t->speed += res[i].arrival_speed;
+            t->change += res[i].torque_change;
+        } else if (res[i].outcome == RL_EV_NONE) {
+            t->timeout++;
+        } else {
+            t->collision++;
+        }
+    }
 }
 
 const char *eval_outcome_name(rl_event_kind_t k)

@@ -17,6 +17,7 @@
 
 #define EVAL_GRID 20
 #define EVAL_MAX_STARTS 4096
+#define EVAL_PRNG_STREAM 77u /* stream of the random starts' generator (seed, this) */
 
 /* One start state, at rest. */
 typedef struct {
@@ -58,6 +59,18 @@ typedef void (*eval_trace_fn)(void *ctx, int step, double t, const arm_state_t *
  * sees every step. Returns the policy's non-zero code if it aborted, else 0. */
 int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn policy, void *ctx,
              eval_trace_fn trace, void *trace_ctx, eval_result_t *res);
+
+/* Counts over the starts of a set (every start, or only the reachable ones): the
+ * rates the README and the summaries give are these. */
+typedef struct {
+    int n, success, collision, timeout; /* starts, and how they ended */
+    double steps, speed, change;        /* sums over the successes of steps,
+                                           arrival_speed and torque_change */
+} eval_tally_t;
+
+/* Tally the n results of starts st; only_reachable != 0 counts the CS_REACHABLE ones. */
+void eval_tally(const eval_start_t *st, const eval_result_t *res, int n, int only_reachable,
+                eval_tally_t *t);
 
 /* Outcome name: success, collision or timeout. */
 const char *eval_outcome_name(rl_event_kind_t k);

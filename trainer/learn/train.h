@@ -12,6 +12,9 @@
 #include "rlarm_learner.h"
 #include "rlarm_prng.h"
 
+#define TRAIN_CYCLE_TRIALS 5000u /* trials per cycle (Section 8.2), the default of train */
+#define TRAIN_MAX_CYCLES 100000  /* the most cycles a run may have */
+
 /* A named CMAC layout and learning constants (Section 8.1: case1, case2). */
 typedef struct {
     char name[16];           /* "case1", "case2" */
@@ -64,7 +67,7 @@ rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st);
  * Adds its outcome to st and returns its final event kind, as trainer_trial. */
 rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train_stats_t *st);
 
-/* n trials (one cycle is 5,000). */
+/* n trials (one cycle is TRAIN_CYCLE_TRIALS). */
 void trainer_cycle(trainer_t *t, uint32_t n, train_stats_t *st);
 
 /* The float CMAC input of a joint state: (th1, th1dot, th2, th2dot). */
