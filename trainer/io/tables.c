@@ -65,52 +65,100 @@ static float get_f32(buf_t *b)
     return f;
 }
 
-/* Bytes of the header (everything before the weights), term by term as tables.h
- * lists the fields: magic; version, kind, joints, K, functions, size, hashed; lo,
- * width, q; preset; scenario hash, model, dt, torque_max; 8 learning constants;
- * queue_len; seed; cycles; PRNG state, inc, spare, has_spare. 188 bytes for J = 2. */
-static size_t header_bytes(void)
+static void put_chr(buf_t *b, char c)
 {
-    return 8 + 4 * 7 + 4 * 3 * RLARM_INPUTS + 16 + 4 * 4 + 4 * 8 + 4 + 8 + 4 + 8 + 8 + 4 + 4;
+    b->p[b->n++] = (unsigned char)c;
 }
 
-static void put_header(buf_t *b, const tbl_meta_t *m)
+static char get_chr(buf_t *b)
+{
+    if (b->n + 1 > b->cap) {
+        b->bad = 1;
+        return 0;
+    }
+    return (char)b->p[b->n++];
+}
+
+/* The header's functions, one per field type, by the names TBL_HEADER_FIELDS uses. */
+#define put_U32 put_u32
+#define put_U64 put_u64
+#define put_F32 put_f32
+#define put_CHR put_chr
+#define get_U32 get_u32
+#define get_U64 get_u64
+#define get_F32 get_f32
+#define get_CHR get_chr
+
+#define DESCRIBE(name, type, count, what) {#name, TBL_TYPE_NAME_##type, count, TBL_BYTES_##type, what},
+#define TBL_TYPE_NAME_U32 "u32"
+#define TBL_TYPE_NAME_U64 "u64"
+#define TBL_TYPE_NAME_F32 "f32"
+#define TBL_TYPE_NAME_CHR "chr"
+const tbl_field_t tbl_fields[] = {TBL_HEADER_FIELDS(DESCRIBE)};
+const unsigned tbl_n_fields = sizeof tbl_fields / sizeof tbl_fields[0];
+
+static size_t header_bytes(void)
+{
+    return TBL_HEADER_BYTES;
+}
+
+/* The header fields of meta, as the file holds them. */
+static void header_of(const tbl_meta_t *m, tbl_header_t *h)
 {
     const cmac_layout_t *L = &m->layout;
     const learner_params_t *p = &m->params;
-    memcpy(b->p + b->n, TBL_MAGIC, 8); /* with its NUL */
-    b->n += 8;
-    put_u32(b, TBL_VERSION);
-    put_u32(b, m->kind);
-    put_u32(b, RLARM_JOINTS);
-    put_u32(b, RLARM_CMAC_K);
-    put_u32(b, RLARM_FUNCS);
-    put_u32(b, L->size);
-    put_u32(b, L->hashed);
-    for (int i = 0; i < RLARM_INPUTS; i++)
-        put_f32(b, L->lo[i]);
-    for (int i = 0; i < RLARM_INPUTS; i++)
-        put_f32(b, L->width[i]);
-    for (int i = 0; i < RLARM_INPUTS; i++)
-        put_u32(b, L->q[i]);
-    memset(b->p + b->n, 0, 16);
-    memcpy(b->p + b->n, m->preset, strnlen(m->preset, 15));
-    b->n += 16;
-    put_u32(b, m->scenario_hash);
-    put_u32(b, m->model);
-    put_f32(b, m->dt);
-    put_f32(b, m->torque_max);
-    const float f[8] = {p->alpha,      p->beta,      p->lambda,    p->gamma,
-                        p->sigma_init, p->sigma_min, p->sigma_max, p->mu_max};
-    for (int i = 0; i < 8; i++)
-        put_f32(b, f[i]);
-    put_u32(b, p->queue_len);
-    put_u64(b, m->seed);
-    put_u32(b, m->cycles);
-    put_u64(b, m->prng.state);
-    put_u64(b, m->prng.inc);
-    put_f32(b, m->prng.spare);
-    put_u32(b, m->prng.has_spare);
+    memset(h, 0, sizeof *h);
+    memcpy(h->magic, TBL_MAGIC, 8); /* with its NUL */
+    h->version[0] = TBL_VERSION;
+    h->kind[0] = m->kind;
+    h->joints[0] = RLARM_JOINTS;
+    h->k[0] = RLARM_CMAC_K;
+    h->funcs[0] = RLARM_FUNCS;
+    h->size[0] = L->size;
+    h->hashed[0] = L->hashed;
+    memcpy(h->lo, L->lo, sizeof h->lo);
+    memcpy(h->width, L->width, sizeof h->width);
+    memcpy(h->q, L->q, sizeof h->q);
+    memcpy(h->preset, m->preset, strnlen(m->preset, 15));
+    h->scenario_hash[0] = m->scenario_hash;
+    h->model[0] = m->model;
+    h->dt[0] = m->dt;
+    h->torque_max[0] = m->torque_max;
+    h->alpha[0] = p->alpha;
+    h->beta[0] = p->beta;
+    h->lambda[0] = p->lambda;
+    h->gamma[0] = p->gamma;
+    h->sigma_init[0] = p->sigma_init;
+    h->sigma_min[0] = p->sigma_min;
+    h->sigma_max[0] = p->sigma_max;
+    h->mu_max[0] = p->mu_max;
+    h->queue_len[0] = p->queue_len;
+    h->seed[0] = m->seed;
+    h->cycles[0] = m->cycles;
+    h->prng_state[0] = m->prng.state;
+    h->prng_inc[0] = m->prng.inc;
+    h->prng_spare[0] = m->prng.spare;
+    h->prng_has_spare[0] = m->prng.has_spare;
+}
+
+#define PUT(name, type, count, what)                                                       \
+    for (int i = 0; i < (count); i++)                                                      \
+        put_##type(b, h->name[i]);
+#define GET(name, type, count, what)                                                       \
+    for (int i = 0; i < (count); i++)                                                      \
+        h->name[i] = get_##type(b);
+
+static void put_header(buf_t *b, const tbl_meta_t *m)
+{
+    tbl_header_t hdr;
+    const tbl_header_t *h = &hdr;
+    header_of(m, &hdr);
+    TBL_HEADER_FIELDS(PUT)
+}
+
+static void get_header(buf_t *b, tbl_header_t *h)
+{
+    TBL_HEADER_FIELDS(GET)
 }
 
 static int fail(char *err, size_t errlen, const char *path, const char *what)
@@ -245,62 +293,50 @@ static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, si
     char msg[160];
     if (b->cap < 8 || memcmp(b->p, TBL_MAGIC, 8) != 0)
         return fail(err, errlen, path, "not an rlarm tables file (bad magic)");
-    b->n = 8;
-    const uint32_t version = get_u32(b);
-    if (version != TBL_VERSION) {
-        snprintf(msg, sizeof msg, "format version %u, this build reads version %u", version,
-                 TBL_VERSION);
-        return fail(err, errlen, path, msg);
-    }
-    m->kind = get_u32(b);
-    const uint32_t joints = get_u32(b), k = get_u32(b), funcs = get_u32(b);
+    tbl_header_t h;
+    b->n = 0;
+    get_header(b, &h);
     if (b->bad)
         return fail(err, errlen, path, "truncated header");
-    if (joints != RLARM_JOINTS || k != RLARM_CMAC_K || funcs != RLARM_FUNCS) {
-        snprintf(msg, sizeof msg,
-                 "made for %u joints, K = %u, %u functions; this build has %d, %d, %d", joints,
-                 k, funcs, RLARM_JOINTS, RLARM_CMAC_K, RLARM_FUNCS);
+    if (h.version[0] != TBL_VERSION) {
+        snprintf(msg, sizeof msg, "format version %u, this build reads version %u",
+                 h.version[0], TBL_VERSION);
         return fail(err, errlen, path, msg);
     }
+    if (h.joints[0] != RLARM_JOINTS || h.k[0] != RLARM_CMAC_K || h.funcs[0] != RLARM_FUNCS) {
+        snprintf(msg, sizeof msg,
+                 "made for %u joints, K = %u, %u functions; this build has %d, %d, %d",
+                 h.joints[0], h.k[0], h.funcs[0], RLARM_JOINTS, RLARM_CMAC_K, RLARM_FUNCS);
+        return fail(err, errlen, path, msg);
+    }
+    m->kind = h.kind[0];
     if (m->kind != TBL_KIND_TABLES && m->kind != TBL_KIND_CHECKPOINT)
         return fail(err, errlen, path, "unknown kind (allowed: 0 tables, 1 checkpoint)");
-    const uint32_t size = get_u32(b), hashed = get_u32(b);
-    float lo[RLARM_INPUTS], width[RLARM_INPUTS];
-    uint32_t q[RLARM_INPUTS];
-    for (int i = 0; i < RLARM_INPUTS; i++)
-        lo[i] = get_f32(b);
-    for (int i = 0; i < RLARM_INPUTS; i++)
-        width[i] = get_f32(b);
-    for (int i = 0; i < RLARM_INPUTS; i++)
-        q[i] = get_u32(b);
-    if (b->bad)
-        return fail(err, errlen, path, "truncated header");
-    if (cmac_layout_init(&m->layout, lo, width, q, size) != CMAC_OK ||
-        m->layout.hashed != hashed)
+    if (cmac_layout_init(&m->layout, h.lo, h.width, h.q, h.size[0]) != CMAC_OK ||
+        m->layout.hashed != h.hashed[0])
         return fail(err, errlen, path, "invalid CMAC layout");
-    if (b->n + 16 > b->cap)
-        return fail(err, errlen, path, "truncated header");
-    memcpy(m->preset, b->p + b->n, 16);
+    memcpy(m->preset, h.preset, 16);
     m->preset[15] = '\0';
-    b->n += 16;
-    m->scenario_hash = get_u32(b);
-    m->model = get_u32(b);
-    m->dt = get_f32(b);
-    m->torque_max = get_f32(b);
+    m->scenario_hash = h.scenario_hash[0];
+    m->model = h.model[0];
+    m->dt = h.dt[0];
+    m->torque_max = h.torque_max[0];
     learner_params_t *p = &m->params;
-    float *f[8] = {&p->alpha,      &p->beta,      &p->lambda,    &p->gamma,
-                   &p->sigma_init, &p->sigma_min, &p->sigma_max, &p->mu_max};
-    for (int i = 0; i < 8; i++)
-        *f[i] = get_f32(b);
-    p->queue_len = get_u32(b);
-    m->seed = get_u64(b);
-    m->cycles = get_u32(b);
-    m->prng.state = get_u64(b);
-    m->prng.inc = get_u64(b);
-    m->prng.spare = get_f32(b);
-    m->prng.has_spare = get_u32(b);
-    if (b->bad)
-        return fail(err, errlen, path, "truncated header");
+    p->alpha = h.alpha[0];
+    p->beta = h.beta[0];
+    p->lambda = h.lambda[0];
+    p->gamma = h.gamma[0];
+    p->sigma_init = h.sigma_init[0];
+    p->sigma_min = h.sigma_min[0];
+    p->sigma_max = h.sigma_max[0];
+    p->mu_max = h.mu_max[0];
+    p->queue_len = h.queue_len[0];
+    m->seed = h.seed[0];
+    m->cycles = h.cycles[0];
+    m->prng.state = h.prng_state[0];
+    m->prng.inc = h.prng_inc[0];
+    m->prng.spare = h.prng_spare[0];
+    m->prng.has_spare = h.prng_has_spare[0];
     if (learner_params_check(p) != LEARNER_OK)
         return fail(err, errlen, path, "invalid learning parameters");
     if ((m->prng.inc & 1u) == 0 || m->prng.has_spare > 1u || !isfinite(m->prng.spare) ||

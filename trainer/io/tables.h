@@ -2,33 +2,14 @@
  * tables.h - the trained-tables file and the training checkpoint: one binary
  * format, all fields little-endian, floats IEEE 754 binary32.
  *
- *   offset  size         field
- *   0       8            magic "RLARMTB\0"
- *   8       4  u32       format version (TBL_VERSION)
- *   12      4  u32       kind: 0 tables, 1 checkpoint
- *   16      4  u32       joints J (2)
- *   20      4  u32       K, quantizing functions
- *   24      4  u32       functions per cell F = 1 + 2J (V, mu_1..mu_J, sigma_1..sigma_J)
- *   28      4  u32       size: cells in the table
- *   32      4  u32       hashed (0 direct, 1 hashed)
- *   36      4N f32       lo[N]      N = 2J inputs: th1, th1dot, th2, th2dot
- *   ..      4N f32       width[N]
- *   ..      4N u32       q[N]
- *   ..      16 char      preset name, NUL padded ("case1", "case2", ...)
- *   ..      4  u32       scenario hash (scn_hash)
- *   ..      4  u32       model (0 paper, 1 rigid)
- *   ..      4  f32       dt, s
- *   ..      4  f32       torque_max, Nm
- *   ..      4x8 f32      alpha, beta, lambda, gamma, sigma_init, sigma_min, sigma_max, mu_max
- *   ..      4  u32       queue_len
- *   ..      8  u64       seed
- *   ..      4  u32       cycles trained
- *   ..      8  u64       PRNG state   } the generator as it stands after the last
- *   ..      8  u64       PRNG inc     } cycle: a checkpoint resumes from it
- *   ..      4  f32       PRNG spare   }
- *   ..      4  u32       PRNG has_spare }
- *   ..      4*size*F f32 weights, cell-major: w[cell * F + f]
- *   end-4   4  u32       CRC-32 (IEEE 802.3, zlib's crc32) of every byte before it
+ *   the header   TBL_HEADER_FIELDS below, in that order, nothing between them
+ *                (TBL_HEADER_BYTES = 188 bytes for J = 2)
+ *   the weights  4*size*F bytes, f32, cell-major: w[cell * F + f]
+ *   the CRC      u32, CRC-32 (IEEE 802.3, zlib's crc32) of every byte before it
+ *
+ * The field list is the one description of the header: the writer, the reader,
+ * the size and `rlarm tables-format` (the JSON that tools/rlarm_tables.py reads,
+ * kept as tools/tables_format.json and checked by make check) derive from it.
  */
 #ifndef RLARM_TABLES_H
 #define RLARM_TABLES_H
@@ -44,6 +25,75 @@
 #define TBL_VERSION 1u
 #define TBL_KIND_TABLES 0u
 #define TBL_KIND_CHECKPOINT 1u
+
+/* The header, X(name, type, count, what) per field in file order; type U32, U64
+ * or F32 (count numbers) or CHR (count bytes). N = RLARM_INPUTS = 2J inputs
+ * (th1, th1dot, th2, th2dot). */
+#define TBL_HEADER_FIELDS(X)                                                               \
+    X(magic, CHR, 8, "\"RLARMTB\" and a NUL (TBL_MAGIC)")                                   \
+    X(version, U32, 1, "format version (TBL_VERSION)")                                       \
+    X(kind, U32, 1, "0 tables, 1 checkpoint")                                                \
+    X(joints, U32, 1, "joints J")                                                            \
+    X(k, U32, 1, "K, quantizing functions")                                                  \
+    X(funcs, U32, 1, "functions per cell F = 1 + 2J (V, mu_1..mu_J, sigma_1..sigma_J)")     \
+    X(size, U32, 1, "cells in the table")                                                    \
+    X(hashed, U32, 1, "0 direct, 1 hashed")                                                  \
+    X(lo, F32, RLARM_INPUTS, "lower end of each input's range")                              \
+    X(width, F32, RLARM_INPUTS, "width of each input's quantization cell")                   \
+    X(q, U32, RLARM_INPUTS, "elements per input (Q)")                                        \
+    X(preset, CHR, 16, "preset name, NUL padded (case1, case2, ...)")                        \
+    X(scenario_hash, U32, 1, "scn_hash of the training scenario")                            \
+    X(model, U32, 1, "0 paper, 1 rigid")                                                     \
+    X(dt, F32, 1, "control interval, s")                                                     \
+    X(torque_max, F32, 1, "torque saturation, Nm")                                           \
+    X(alpha, F32, 1, "learning rate of V")                                                   \
+    X(beta, F32, 1, "learning rate of mu and sigma")                                         \
+    X(lambda, F32, 1, "eligibility decay")                                                   \
+    X(gamma, F32, 1, "discount")                                                             \
+    X(sigma_init, F32, 1, "initial sigma, Nm")                                               \
+    X(sigma_min, F32, 1, "sigma floor, Nm")                                                  \
+    X(sigma_max, F32, 1, "sigma ceiling, Nm")                                                \
+    X(mu_max, F32, 1, "|mu| bound, Nm")                                                      \
+    X(queue_len, U32, 1, "visits kept for the eligibility trace")                            \
+    X(seed, U64, 1, "training seed")                                                         \
+    X(cycles, U32, 1, "cycles trained")                                                      \
+    X(prng_state, U64, 1, "PRNG state after the last cycle: a checkpoint resumes from it")   \
+    X(prng_inc, U64, 1, "PRNG increment")                                                    \
+    X(prng_spare, F32, 1, "PRNG spare Gaussian")                                             \
+    X(prng_has_spare, U32, 1, "PRNG has_spare")
+
+#define TBL_CTYPE_U32 uint32_t
+#define TBL_CTYPE_U64 uint64_t
+#define TBL_CTYPE_F32 float
+#define TBL_CTYPE_CHR char
+#define TBL_BYTES_U32 4
+#define TBL_BYTES_U64 8
+#define TBL_BYTES_F32 4
+#define TBL_BYTES_CHR 1
+
+/* The header as it stands in the file, field for field. */
+#define TBL_DECLARE_(name, type, count, what) TBL_CTYPE_##type name[count];
+typedef struct {
+    TBL_HEADER_FIELDS(TBL_DECLARE_)
+} tbl_header_t;
+#undef TBL_DECLARE_
+
+/* Bytes of the header (everything before the weights). */
+#define TBL_FIELD_BYTES_(name, type, count, what) +(count) * TBL_BYTES_##type
+#define TBL_HEADER_BYTES (0 TBL_HEADER_FIELDS(TBL_FIELD_BYTES_))
+
+/* One field of the header, for describing the format (`rlarm tables-format`). */
+typedef struct {
+    const char *name;  /* as in TBL_HEADER_FIELDS */
+    const char *type;  /* "u32", "u64", "f32" or "chr" */
+    unsigned count;    /* numbers (or bytes, chr) */
+    unsigned bytes;    /* bytes of one */
+    const char *what;  /* its meaning */
+} tbl_field_t;
+
+/* The header's fields in file order. */
+extern const tbl_field_t tbl_fields[];
+extern const unsigned tbl_n_fields;
 
 /* Everything a tables file or checkpoint holds but the weights. */
 typedef struct {
