@@ -9,8 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-const cli_cmd_t *const cli_cmds[] = {&cli_simulate, &cli_train, &cli_eval,
-                                     &cli_cspace,   &cli_bench, &cli_pil};
+const cli_cmd_t *const cli_cmds[] = {&cli_simulate, &cli_train,         &cli_eval,  &cli_summary,
+                                     &cli_cspace,   &cli_scenario,      &cli_bench, &cli_pil,
+                                     &cli_tables_format};
 const size_t cli_n_cmds = sizeof cli_cmds / sizeof cli_cmds[0];
 
 static void vline(const char *cmd, const char *fmt, va_list ap)

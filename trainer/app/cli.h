@@ -53,13 +53,17 @@ typedef struct {
 } cli_cmd_t;
 
 /* The subcommands, in the order `rlarm help` lists them. */
-extern const cli_cmd_t cli_simulate, cli_train, cli_eval, cli_cspace, cli_bench, cli_pil;
+extern const cli_cmd_t cli_simulate, cli_train, cli_eval, cli_summary, cli_cspace, cli_scenario,
+    cli_tables_format, cli_bench, cli_pil;
 extern const cli_cmd_t *const cli_cmds[];
 extern const size_t cli_n_cmds;
 
 int cmd_simulate(int argc, char **argv);
 int cmd_train(int argc, char **argv);
 int cmd_eval(int argc, char **argv);
+int cmd_summary(int argc, char **argv);
+int cmd_scenario(int argc, char **argv);
+int cmd_tables_format(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
 int cmd_cspace(int argc, char **argv);
 int cmd_pil(int argc, char **argv);
