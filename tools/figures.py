@@ -5,7 +5,9 @@
                [--rlarm build/rlarm] [--scenario FILE] [--format png|svg]
     figures.py --copy-main DIR [--out runs/figures]    copy the main figures (README)
 
-For the run (RUN/log.csv, tables.bin, eval.csv, trace_<start>.csv), into OUT:
+For each run (RUN/log.csv, tables.bin, eval.csv, trace_<start>.csv), into OUT, each
+titled with the paper's figure it stands for (PAPER_FIGURE; Case 1 runs: 4-7, Case 2
+runs: 8-21):
     <run>_learning        successes, collisions, timeouts, steps/70 per cycle (Figs 4, 8)
     <run>_V               V(theta1, theta2) at th1dot = th2dot = 0.5 rad/s (Figs 5, 9)
     <run>_mu, <run>_sigma mu1, mu2 and sigma1, sigma2 the same way (Figs 6, 7, 10, 11)
@@ -13,6 +15,8 @@ For the run (RUN/log.csv, tables.bin, eval.csv, trace_<start>.csv), into OUT:
     <run>_trace_<start>   joint positions, velocities, torques and V per step (Figs 13-16, 18-21)
     <run>_cspace          blocked / trapped / reachable configurations and the
                           evaluation's starts by outcome (not in the paper)
+The scenario, the geometry, the configuration space and the paper's numbers are
+build/rlarm's (`rlarm scenario`, `rlarm cspace`, `rlarm summary --json`).
 and, over runs:
     learning_compare      Case 1 and Case 2 on the same axes (mean and min-max over seeds)
     tablesize             evaluation success rate against flash bytes (firmware study)
@@ -30,16 +34,27 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-import rlarm_geom  # noqa: E402
 import rlarm_io  # noqa: E402
 import rlarm_tables  # noqa: E402
-from summary import PAPER, run_case  # noqa: E402
+from summary import run_case  # noqa: E402
 
 GP = os.path.join(HERE, "gnuplot")
-SURF_N = 181          # grid points per joint for the surfaces
 SURF_RATE = 0.5       # th1dot = th2dot for the surfaces, rad/s (Section 8.3)
 CASE_TITLE = {"case1": "Case 1 (0.25 rad)", "case2": "Case 2 (0.125 rad)"}
 OUTCOME_STYLE = ("success", "collision", "timeout")
+# The paper's figure each of ours stands for, by (figure, case); the motions are
+# Case 2's (Section 8.4).
+PAPER_FIGURE = {("learning", "case1"): "4", ("V", "case1"): "5", ("mu", "case1"): "6",
+                ("sigma", "case1"): "7", ("learning", "case2"): "8", ("V", "case2"): "9",
+                ("mu", "case2"): "10", ("sigma", "case2"): "11",
+                ("workspace_motion1", "case2"): "12", ("trace_motion1", "case2"): "13-16",
+                ("workspace_motion2", "case2"): "17", ("trace_motion2", "case2"): "18-21"}
+
+
+def paper_label(what, case):
+    """"Paper Fig. N: " for the figure of ours that stands for the paper's, else ""."""
+    n = PAPER_FIGURE.get((what, case))
+    return ("Paper Fig%s %s: " % ("s." if "-" in n else ".", n)) if n else ""
 
 
 def esc(s):
@@ -93,16 +108,17 @@ def write_table(path, header, cols, fmt="%.6g"):
 
 
 # ---- learning curves ---------------------------------------------------------------
-def learning(p, run, name, case, log):
+def learning(p, run, name, case, log, paper):
     d = p.path("%s_learning.dat" % name)
     trials = log["successes"] + log["collisions"] + log["timeouts"]
     write_table(d, ("cycle", "successes", "collisions", "timeouts", "steps/70", "steps/trial"),
                 (log["cycle"], log["successes"], log["collisions"], log["timeouts"],
                  log["steps"] / 70.0, log["steps"] / np.maximum(trials, 1)))
-    pp = PAPER.get(case, {})
+    pp = paper or {}
     return p.plot("learning", "%s_learning" % name, dat=d,
-                  ttl="Learning curves, %s: %s (%d cycles of 5,000 trials)"
-                  % (esc(CASE_TITLE.get(case, case)), esc(name), len(log["cycle"])),
+                  ttl="%sLearning curves, %s: %s (%d cycles)"
+                  % (paper_label("learning", case), esc(CASE_TITLE.get(case, case)), esc(name),
+                     len(log["cycle"])),
                   paper_s=pp.get("plateau_s", ""), paper_c=pp.get("plateau_c", ""))
 
 
@@ -154,23 +170,23 @@ def nice_step(lo, hi, n=12):
     return 10 * mag
 
 
-def surfaces(p, name, case, tables, scn):
-    t1 = np.linspace(scn.th_min[0], scn.th_max[0], SURF_N)
-    t2 = np.linspace(scn.th_min[1], scn.th_max[1], SURF_N)
+def surfaces(p, name, case, tables, scn, grid):
+    """The surfaces over the configuration-space grid (`rlarm cspace`), blocked cells marked."""
+    t1, t2, lab = grid[:3]
     T1, T2 = np.meshgrid(t1, t2, indexing="ij")
     x = np.stack([T1, np.full_like(T1, SURF_RATE), T2, np.full_like(T1, SURF_RATE)], axis=-1)
     out = tables.read(x).astype(float)
-    blocked = rlarm_geom.arm_collides(scn, T1, T2)
+    blocked = lab == rlarm_io.CSPACE_BLOCKED
     d = p.path("%s_surface.dat" % name)
     with open(d, "w") as fh:
         fh.write("# theta1 theta2 V mu1 mu2 sigma1 sigma2 blocked  (th1dot = th2dot = %g rad/s)\n"
                  % SURF_RATE)
-        for i in range(SURF_N):
-            for j in range(SURF_N):
+        for i in range(len(t1)):
+            for j in range(len(t2)):
                 fh.write("%.5f %.5f %.5g %.5g %.5g %.5g %.5g %d\n"
                          % ((t1[i], t2[j]) + tuple(out[i, j]) + (blocked[i, j],)))
             fh.write("\n")
-    ik = scn.ik()
+    ik = scn.ik
     ikd = p.path("%s_ik.dat" % name)
     with open(ikd, "w") as fh:
         fh.write("# theta1 theta2 label: the two IK solutions of D\n")
@@ -191,15 +207,15 @@ def surfaces(p, name, case, tables, scn):
     st = nice_step(lo, hi)
     made.append(p.plot("surface", "%s_V" % name, dat=d, ik=ikd, cols="3",
                        names="V(x), expected return",
-                       ttl="Evaluation function V(x) over (θ_1, θ_2) at dθ_1/dt = dθ_2/dt = %g rad/s, %s" % (SURF_RATE, label),
+                       ttl="%sEvaluation function V(x) over (θ_1, θ_2) at dθ_1/dt = dθ_2/dt = %g rad/s, %s" % (paper_label("V", case), SURF_RATE, label),
                        pal="seq", cb="%g:%g" % (lo, hi), cstep="%g" % st, clev="%g,%g,%g" % (
                            math.floor(lo / st) * st, st, hi), unit=""))
     m = max(1e-6, float(np.abs(out[..., 1:3][free]).max()) if free.any() else 1.0)
     st = nice_step(-m, m)
     made.append(p.plot("surface", "%s_mu" % name, dat=d, ik=ikd, cols="4 5",
                        names="μ_1(x), mean torque of joint 1 (Nm)|μ_2(x), mean torque of joint 2 (Nm)",
-                       ttl="Policy means μ_1, μ_2 over (θ_1, θ_2) at dθ_1/dt = dθ_2/dt = %g rad/s, %s"
-                       % (SURF_RATE, label), pal="div", cb="%g:%g" % (-m, m),
+                       ttl="%sPolicy means μ_1, μ_2 over (θ_1, θ_2) at dθ_1/dt = dθ_2/dt = %g rad/s, %s"
+                       % (paper_label("mu", case), SURF_RATE, label), pal="div", cb="%g:%g" % (-m, m),
                        cstep="%g" % st, clev="%g,%g,%g" % (-math.floor(m / st) * st, st, m), unit="Nm"))
     smin = float(tables.sigma_min) if np.isfinite(tables.sigma_min) else float(out[..., 3:5].min())
     smax = float(tables.sigma_max) if np.isfinite(tables.sigma_max) else float(out[..., 3:5].max())
@@ -208,8 +224,8 @@ def surfaces(p, name, case, tables, scn):
     st = nice_step(smin, smax)
     made.append(p.plot("surface", "%s_sigma" % name, dat=d, ik=ikd, cols="6 7",
                        names="σ_1(x), torque std of joint 1 (Nm)|σ_2(x), torque std of joint 2 (Nm)",
-                       ttl="Policy standard deviations σ_1, σ_2 over (θ_1, θ_2) at dθ_1/dt = dθ_2/dt = %g "
-                       "rad/s, %s" % (SURF_RATE, label), pal="seq", cb="%g:%g" % (smin, smax),
+                       ttl="%sPolicy standard deviations σ_1, σ_2 over (θ_1, θ_2) at dθ_1/dt = dθ_2/dt = %g "
+                       "rad/s, %s" % (paper_label("sigma", case), SURF_RATE, label), pal="seq", cb="%g:%g" % (smin, smax),
                        cstep="%g" % st, clev="%g,%g,%g" % (smin, st, smax), unit="Nm"))
     return made
 
@@ -239,7 +255,7 @@ def scene(p, scn):
         fh.write("set label 21 'D' at %g,%g left front font ',12'\n"
                  % (scn.dest[0] + scn.tol + 0.01, scn.dest[1] + 0.01))
         fh.write("set object 22 circle at 0,0 size %g fs empty border lc rgb '#c0c0c0' behind\n"
-                 % (rlarm_geom.L1 + rlarm_geom.L2))
+                 % sum(scn.links))
     return g
 
 
@@ -248,7 +264,7 @@ def describe_start(tr):
     return "tip (%.2f, %.2f) m" % (tx, ty)
 
 
-def motion(p, run, name, case, start, tr, scn, scene_gp):
+def motion(p, run, name, case, start, tr, scn, scene_gp, paper):
     n = len(tr["step"]) - 1
     ev = rlarm_io.trace_outcome(tr)
     arm = p.path("%s_arm_%s.dat" % (name, start))
@@ -264,16 +280,15 @@ def motion(p, run, name, case, start, tr, scn, scene_gp):
         for k in (0, n):
             fh.write("0 0\n%.5f %.5f\n%.5f %.5f\n\n\n" % (tr["elbow_x"][k], tr["elbow_y"][k],
                                                          tr["tip_x"][k], tr["tip_y"][k]))
-    paper = ""
-    if case == "case2" and start in ("motion1", "motion2"):
-        paper = " (paper's Motion %s: %d steps)" % (start[-1], PAPER["case2"][start])
+    steps = (paper or {}).get("motions", {}).get(start)
+    paper = " (paper's Motion %s: %d steps)" % (start[-1], steps) if steps else ""
     where = {"motion1": "start between B and C, top right",
              "motion2": "start below C, on the right"}.get(start, "start %s" % describe_start(tr))
     what = "%s after %d steps" % (ev if ev != "none" else "still going", n)
     ttl = ("%s, %s: %s; %s%s" % (esc(name), esc(start), esc(where), what, paper))
     made = [p.plot("workspace", "%s_workspace_%s" % (name, start), arm=arm, tip=tip, ends=ends,
                    scene=scene_gp, nsteps=str(n), event=ev,
-                   ttl="Workspace: " + ttl,
+                   ttl=paper_label("workspace_" + start, case) + "Workspace: " + ttl,
                    start="θ_1 = %.2f, θ_2 = %.2f rad" % (tr["theta1"][0], tr["theta2"][0]))]
     tdat = write_table(p.path("%s_trace_%s.dat" % (name, start)),
                        ("step", "theta1", "theta2", "theta1dot", "theta2dot", "tau1", "tau2", "V"),
@@ -287,25 +302,11 @@ def motion(p, run, name, case, start, tr, scn, scene_gp):
                        (k, t1, t2))
     made.append(p.plot("trace", "%s_trace_%s" % (name, start), dat=tdat, tau=taud,
                        nsteps=str(n), dt="%g" % (tr["t"][1] - tr["t"][0] if n else 0.02),
-                       ttl="Motion " + ttl))
+                       ttl=paper_label("trace_" + start, case) + "Motion " + ttl))
     return made
 
 
 # ---- configuration space -------------------------------------------------------------
-def get_cspace(rlarm, scenario, scn):
-    if rlarm and os.path.exists(rlarm):
-        cmd = [rlarm, "cspace"] + (["--scenario", scenario] if scenario else [])
-        r = subprocess.run(cmd, capture_output=True, text=True)
-        if r.returncode == 0 and r.stdout.strip():
-            d = rlarm_io.read_cspace("%s cspace" % rlarm, lines=r.stdout.splitlines())
-            return rlarm_io.cspace_grid(d) + ("`%s cspace`" % os.path.basename(rlarm),)
-        print("figures: `%s` failed (%s): using the numpy cspace"
-              % (" ".join(cmd), (r.stderr.strip().splitlines() or ["no output"])[-1]))
-    else:
-        print("figures: no %s: using the numpy cspace (tools/rlarm_geom.py)" % rlarm)
-    return rlarm_geom.cspace_numpy(scn) + ("numpy cspace",)
-
-
 def cspace(p, name, case, grid, ev, scn):
     t1, t2, lab, source = grid
     d = p.path("cspace.dat")
@@ -328,7 +329,7 @@ def cspace(p, name, case, grid, ev, scn):
                                if counts[o] else ([-100.0], [-100.0], ["none"]))
     ikd = p.path("%s_ik.dat" % name)
     with open(ikd, "w") as fh:
-        for k, (a, b) in enumerate(scn.ik(), 1):
+        for k, (a, b) in enumerate(scn.ik, 1):
             fh.write("%.4f %.4f \"IK (%d)\"\n" % (a, b, k))
     motions = p.path("%s_motions.dat" % name)
     with open(motions, "w") as fh:
@@ -380,24 +381,25 @@ MAIN = (("learning_compare", "learning_compare"), ("{run}_learning", "learning")
         ("{run}_cspace", "cspace"), ("tablesize", "tablesize"))
 
 
-def draw_run(p, run, scn, args):
+def draw_run(p, run, scn, grid, args):
     name = os.path.basename(os.path.realpath(run).rstrip("/"))
     case = run_case(run)[0]
     made = []
     log = rlarm_io.read_log(os.path.join(run, "log.csv"))
-    made.append(learning(p, run, name, case, log))
+    paper = rlarm_io.summary(args.rlarm, run)["paper"]
+    made.append(learning(p, run, name, case, log, paper))
     tb = os.path.join(run, "tables.bin")
     if os.path.exists(tb):
         t = rlarm_tables.Tables.load(tb)
         print("figures: %s" % t.describe())
-        made += surfaces(p, name, case, t, scn)
+        made += surfaces(p, name, case, t, scn, grid)
     else:
         print("figures: no %s: surfaces skipped" % tb)
     ev_path = os.path.join(run, "eval.csv")
     ev = rlarm_io.read_eval(ev_path) if os.path.exists(ev_path) else None
     if ev is None:
         print("figures: no %s: evaluation starts not marked" % ev_path)
-    made.append(cspace(p, name, case, get_cspace(args.rlarm, args.scenario, scn), ev, scn))
+    made.append(cspace(p, name, case, grid, ev, scn))
     scene_gp = scene(p, scn)
     traces = sorted(f for f in os.listdir(run) if f.startswith("trace_") and f.endswith(".csv"))
     if not traces:
@@ -405,7 +407,7 @@ def draw_run(p, run, scn, args):
     for f in traces:
         start = f[len("trace_"):-len(".csv")]
         made += motion(p, run, name, case, start, rlarm_io.read_trace(os.path.join(run, f)),
-                       scn, scene_gp)
+                       scn, scene_gp, paper)
     return name, made
 
 
@@ -417,7 +419,8 @@ def main(argv=None):
                     help="runs for the Case 1 / Case 2 overlay")
     ap.add_argument("--tablesize", default="runs/tablesize/tablesize.csv")
     ap.add_argument("--out", default="runs/figures")
-    ap.add_argument("--rlarm", default="build/rlarm", help="for `rlarm cspace`")
+    ap.add_argument("--rlarm", default=rlarm_io.RLARM, help="the trainer, asked for the "
+                    "scenario, the cspace and the summaries (default build/rlarm)")
     ap.add_argument("--scenario", default=None, help="scenario file the runs used")
     ap.add_argument("--format", choices=("png", "svg"), default="png")
     ap.add_argument("--gnuplot", default="gnuplot")
@@ -437,14 +440,17 @@ def main(argv=None):
                 print("figures: %s -> %s" % (src, os.path.join(args.copy_main, dst)))
         return 0
 
-    scn = rlarm_geom.Scenario.load(args.scenario) if args.scenario else rlarm_geom.Scenario()
     p = Plotter(args.out, args.format, args.gnuplot)
     try:
-        names = []
+        scn = rlarm_io.scenario(args.rlarm, args.scenario)
+        grid = rlarm_io.cspace(args.rlarm, args.scenario) + ("`rlarm cspace`",)
+        names, seen = [], set()
         for run in args.run:
             if not os.path.exists(os.path.join(run, "log.csv")):
                 raise SystemExit("figures: %s has no log.csv (make train first)" % run)
-            names.append(draw_run(p, run, scn, args)[0])
+            if os.path.realpath(run) not in seen:  # runs/last is also a named run
+                seen.add(os.path.realpath(run))
+                names.append(draw_run(p, run, scn, grid, args)[0])
         if args.compare:
             compare(p, args.compare)
         tablesize(p, args.tablesize)

@@ -11,10 +11,19 @@ FormatError("FILE:LINE: ...") naming the column, so a changed format fails loudl
 
 Numeric columns come back as numpy arrays (int64 or float64), text columns as
 numpy arrays of str, all in a dict keyed by column name.
+
+What the trainer knows (the scenario and the arm's geometry, the configuration
+space, a run's summary) is asked of build/rlarm, never computed again here:
+
+    scenario(rlarm, path)  `rlarm scenario`: fields, links, IK solutions (a Scenario)
+    cspace(rlarm, path)    `rlarm cspace`: (theta1 centres, theta2 centres, label[i1, i2])
+    summary(rlarm, run)    `rlarm summary --json`: the run's figures beside the paper's
 """
 
 import csv
+import json
 import os
+import subprocess
 
 import numpy as np
 
@@ -47,8 +56,54 @@ _TABLESIZE_TYPES = dict(size_cells="i", flash_bytes="i", format="s", successes="
                         collisions="i", timeouts="i", starts="i")
 
 
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+RLARM = os.environ.get("RLARM", os.path.join(ROOT, "build", "rlarm"))
+
+
 class FormatError(ValueError):
     """A trainer output that does not have the documented format."""
+
+
+def run_rlarm(rlarm, args):
+    """The stdout of `rlarm ARGS`; FormatError naming the command when it fails."""
+    rlarm = rlarm or RLARM
+    cmd = [rlarm] + list(args)
+    if not os.path.exists(rlarm):
+        raise FormatError("%s: not built (make build/rlarm)" % rlarm)
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise FormatError("`%s` failed: %s" % (" ".join(cmd), r.stderr.strip() or "no output"))
+    return r.stdout
+
+
+class Scenario:
+    """A scenario as `rlarm scenario` prints it: its fields as attributes (th_min,
+    th_max, dest, tol, max_steps, obstacles [(label, (x0, y0, x1, y1))], links, ik,
+    hash), and source, the file it came from."""
+
+    def __init__(self, d, source):
+        self.__dict__.update(d)
+        self.dest = tuple(d["dest"])
+        self.obstacles = [(chr(ord("A") + k), tuple(r)) for k, r in enumerate(d["obstacles"])]
+        self.ik = [tuple(p) for p in d["ik"]]
+        self.source = source
+
+
+def scenario(rlarm=None, path=None):
+    """The scenario of file path (None: the built-in one), read by the trainer."""
+    out = run_rlarm(rlarm, ["scenario"] + (["--scenario", path] if path else []))
+    return Scenario(json.loads(out), str(path) if path else "the built-in scenario")
+
+
+def cspace(rlarm=None, path=None):
+    """The configuration-space map of `rlarm cspace` as cspace_grid gives it."""
+    out = run_rlarm(rlarm, ["cspace"] + (["--scenario", path] if path else []))
+    return cspace_grid(read_cspace("rlarm cspace", lines=out.splitlines()))
+
+
+def summary(rlarm, run):
+    """`rlarm summary --run RUN --json` as a dict (its keys: README, "Results")."""
+    return json.loads(run_rlarm(rlarm, ["summary", "--run", os.fspath(run), "--json"]))
 
 
 def _convert(text, kind, where, col):

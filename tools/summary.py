@@ -5,26 +5,12 @@ A RUN is a run folder (log.csv, and eval.csv when the run was evaluated). Runs
 are grouped by case: the folder name without its "-s<seed>" suffix (runs/case2-s3
 is case2); a group of several runs is summarized as mean and spread.
 
-Definitions, the same for every run (cycles are 1-based; a cycle is 5,000 trials):
-  trials(c)        successes + collisions + timeouts of cycle c
-  plateau          the mean, over the last quarter of the cycles (the last
-                   max(1, floor(n/4)) of n cycles), of successes (and, apart, of
-                   collisions) per cycle
-  reached after    the first cycle c >= 5 whose trailing mean of successes over
-                   cycles c-4..c is within 5% of the successes plateau
-                   (|mean - plateau| <= 0.05 * plateau); with fewer than 5 cycles,
-                   the window is all cycles so far and c >= n
-  best cycle       the cycle with the most successes (the earliest on a tie), with
-                   its successes and collisions
-  steps/trial end  total steps / total trials over the last 5 cycles (all if fewer)
-  eval rates       percentages of evaluation starts ending in success, collision or
-                   timeout; over the starts labelled reachable, and over all starts.
-                   The hand-picked demonstration starts (named motion*) are left
-                   out of the rates and reported apart, with their steps.
-  arrival speed    mean |th1dot| + |th2dot| (rad/s) at the evaluation's successes
-  spread           --spread std (default): mean +- sample standard deviation (n-1);
-                   --spread minmax: mean [min-max]. One run: its value.
-The paper's row (PAPER-NOTES) follows each case it reports (case1, case2).
+Every figure of a run (plateau, reached, best cycle, steps per trial, the
+evaluation's rates) is `build/rlarm summary --run RUN --json`'s: one definition,
+trainer/learn/summary.h, in the README ("Results"). Here only the spread over runs:
+  --spread std (default): mean +- sample standard deviation (n-1);
+  --spread minmax: mean [min-max]. One run: its value.
+The paper's row follows each case it reports (case1, case2).
 """
 
 import argparse
@@ -38,64 +24,27 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rlarm_io  # noqa: E402
 
-PAPER = {
-    "case1": dict(plateau_s=3000, plateau_c=1600, reached=60, best=114, best_s=3461,
-                  best_c=1473, steps_end=20, motion1=None, motion2=None),
-    "case2": dict(plateau_s=4100, plateau_c=700, reached=60, best=113, best_s=4394,
-                  best_c=369, steps_end=23, motion1=33, motion2=44),
-}
-WINDOW = 5
-TOL = 0.05
 
-
-def curve_stats(log):
-    """The learning-curve numbers of one cycle log (see the module docstring)."""
-    s = log["successes"].astype(float)
-    c = log["collisions"].astype(float)
-    trials = (log["successes"] + log["collisions"] + log["timeouts"]).astype(float)
-    n = len(s)
-    tail = max(1, n // 4)
-    plateau_s = float(s[-tail:].mean())
-    plateau_c = float(c[-tail:].mean())
-    w = min(WINDOW, n)
-    reached = None
-    csum = np.concatenate([[0.0], np.cumsum(s)])
-    for k in range(w, n + 1):               # k = cycle number (1-based)
-        m = (csum[k] - csum[k - w]) / w
-        if abs(m - plateau_s) <= TOL * abs(plateau_s):
-            reached = k
-            break
-    b = int(np.argmax(s))
-    e = min(WINDOW, n)
-    steps_end = float(log["steps"][-e:].sum() / max(1.0, trials[-e:].sum()))
-    return dict(cycles=n, tail=tail, plateau_s=plateau_s, plateau_c=plateau_c, reached=reached,
-                best=int(log["cycle"][b]), best_s=int(s[b]), best_c=int(c[b]),
-                steps_end=steps_end, trials_end=float(trials[-1]),
-                wall_s=float(log["wall_s"].sum()),
-                arrival_end=float(np.nanmean(log["arrival_speed"][-e:]))
-                if np.isfinite(log["arrival_speed"][-e:]).any() else float("nan"))
+def pct(k, n):
+    return 100.0 * k / n if n else float("nan")
 
 
 def eval_stats(ev):
-    """The evaluation numbers of one eval.csv (see the module docstring)."""
-    names = ev["start"]
-    demo = np.char.startswith(names, "motion")
-    rate = ~demo if (~demo).any() else np.ones(len(names), dtype=bool)
-    out = {}
-    for scope, sel in (("reach", rate & (ev["label"] == "reachable")), ("all", rate)):
-        k = int(sel.sum())
-        out["n_" + scope] = k
-        for o in rlarm_io.OUTCOMES:
-            out["%s_%s" % (o, scope)] = (100.0 * float((ev["outcome"][sel] == o).sum()) / k
-                                         if k else float("nan"))
-    ok = rate & (ev["outcome"] == "success")
-    out["arrival"] = float(np.nanmean(ev["arrival_speed"][ok])) if ok.any() else float("nan")
-    out["chatter"] = float(ev["torque_change"][ok].mean()) if ok.any() else float("nan")
-    out["steps_success"] = float(ev["steps"][ok].mean()) if ok.any() else float("nan")
-    for m in ("motion1", "motion2"):
-        hit = np.nonzero(names == m)[0]
-        out[m] = ((str(ev["outcome"][hit[0]]), int(ev["steps"][hit[0]])) if hit.size else None)
-    return out
+    """The table's evaluation numbers from the "eval" of `rlarm summary --json`."""
+    if ev is None:
+        return None
+    r, a = ev["reachable"], ev["all"]
+    nan = float("nan")
+    m = ev["motions"]
+    return dict(n_reach=r["starts"], n_all=a["starts"], success_reach=pct(r["success"], r["starts"]),
+                success_all=pct(a["success"], a["starts"]),
+                collision_all=pct(a["collision"], a["starts"]),
+                timeout_all=pct(a["timeout"], a["starts"]),
+                arrival=a["arrival_speed"] if a["arrival_speed"] is not None else nan,
+                chatter=a["torque_change"] if a["torque_change"] is not None else nan,
+                steps_success=a["steps_success"] if a["steps_success"] is not None else nan,
+                **{k: (m[k]["outcome"], m[k]["steps"]) if k in m else None
+                   for k in ("motion1", "motion2")})
 
 
 def run_case(path):
@@ -124,13 +73,11 @@ def _motion(m):
     return "%s, %d steps" % m
 
 
-def load_run(path):
-    log_path = os.path.join(path, "log.csv")
+def load_run(path, rlarm=None):
     r = dict(path=path, name=os.path.basename(os.path.realpath(path)))
     r["case"], r["seed"] = run_case(path)
-    r["curve"] = curve_stats(rlarm_io.read_log(log_path))
-    ev_path = os.path.join(path, "eval.csv")
-    r["eval"] = eval_stats(rlarm_io.read_eval(ev_path)) if os.path.exists(ev_path) else None
+    s = rlarm_io.summary(rlarm, path)
+    r["curve"], r["paper"], r["eval"] = s["curve"], s["paper"], eval_stats(s["eval"])
     return r
 
 
@@ -156,12 +103,12 @@ def training_table(groups, spread):
                 aggregate([c["best"] for c in cc], spread),
                 aggregate([c["best_s"] for c in cc], spread),
                 aggregate([c["best_c"] for c in cc], spread),
-                aggregate([c["steps_end"] for c in cc], spread, "%.1f")))
-        p = PAPER.get(case)
+                aggregate([c["steps_per_trial"] for c in cc], spread, "%.1f")))
+        p = runs[0]["paper"]
         if p:
             out.append("| paper %s | 1 | 200 | ~%d | ~%d | ~%d | %d: %d, %d | ~%d (cycle 200) |" % (
                 case, p["plateau_s"], p["plateau_c"], p["reached"], p["best"], p["best_s"],
-                p["best_c"], p["steps_end"]))
+                p["best_c"], p["steps_per_trial"]))
     return out
 
 
@@ -195,36 +142,34 @@ def eval_table(groups, spread):
                 "%d/%d success" % (sum(1 for e in es if e["motion1"] and e["motion1"][0] == "success"), len(es)),
                 _motion(es[0]["motion2"]) if len(es) == 1 else
                 "%d/%d success" % (sum(1 for e in es if e["motion2"] and e["motion2"][0] == "success"), len(es))))
-        p = PAPER.get(case)
+        p = runs[0]["paper"]
         if p:
-            m1 = "success, %d steps" % p["motion1"] if p["motion1"] else "-"
-            m2 = "success, %d steps" % p["motion2"] if p["motion2"] else "-"
+            m1, m2 = ("success, %d steps" % p["motions"][m] if m in p["motions"] else "-"
+                      for m in ("motion1", "motion2"))
             speed = "\"very high\" (Section 9.3)" if case == "case2" else "-"
             out.append("| paper %s | - | - | - | - | - | - | %s | - | %s | %s |"
                        % (case, speed, m1, m2))
     return out if any_eval else []
 
 
-def summarize(paths, spread="std"):
+def summarize(paths, spread="std", rlarm=None):
     runs, seen = [], set()
     for p in paths:
         real = os.path.realpath(p)
         if real in seen:
             continue
         seen.add(real)
-        runs.append(load_run(p))
+        runs.append(load_run(p, rlarm))
     groups = {}
     for r in runs:
         groups.setdefault(r["case"], []).append(r)
     order = sorted(groups.items())
-    lines = ["Training (per cycle of 5,000 trials; plateau = mean over the last quarter of "
-             "cycles; reached = first cycle whose 5-cycle trailing mean of successes is within "
-             "5%% of the plateau; spread: %s)" % ("sample std" if spread == "std" else "min-max"),
-             ""]
+    lines = ["Training (per cycle; the definitions of `rlarm summary`, README \"Results\"; "
+             "spread: %s)" % ("sample std" if spread == "std" else "min-max"), ""]
     lines += training_table(order, spread)
     ev = eval_table(order, spread)
     if ev:
-        lines += ["", "Evaluation (rates in % of starts; the motion* starts are left out of the rates)", ""]
+        lines += ["", "Evaluation (rates in % of the starts of the fixed set, motions included)", ""]
         lines += ev
     for case, rs in order:
         cyc = sorted(set(r["curve"]["cycles"] for r in rs))
@@ -248,9 +193,10 @@ def main(argv=None):
                                  epilog="Definitions: see the docstring of tools/summary.py.")
     ap.add_argument("runs", nargs="+", metavar="RUN", help="run folder with log.csv")
     ap.add_argument("--spread", choices=("std", "minmax"), default="std")
+    ap.add_argument("--rlarm", default=None, help="the trainer (default build/rlarm)")
     a = ap.parse_args(argv)
     try:
-        print(summarize(a.runs, a.spread))
+        print(summarize(a.runs, a.spread, a.rlarm))
     except rlarm_io.FormatError as e:
         raise SystemExit("summary: %s" % e)
     return 0

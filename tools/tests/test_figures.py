@@ -24,7 +24,7 @@ def test_learning_png(tmp_path):
     synth.synth_log(str(run / "log.csv"), "case2", cycles=12)
     p = figures.Plotter(str(tmp_path / "fig"), verbose=False)
     log = figures.rlarm_io.read_log(str(run / "log.csv"))
-    out = figures.learning(p, str(run), "case2-s1", "case2", log)
+    out = figures.learning(p, str(run), "case2-s1", "case2", log, None)
     assert is_png(out)
 
 
@@ -34,7 +34,7 @@ def test_pipeline(tmp_path):
     synth.make_run(str(runs / "case1-s1"), "case1", cycles=10, tables=False)
     out = tmp_path / "fig"
     rc = figures.main(["--run", str(runs / "case2-s1"), "--compare", str(runs / "case1-s1"),
-                       str(runs / "case2-s1"), "--out", str(out), "--rlarm", "/nonexistent",
+                       str(runs / "case2-s1"), "--out", str(out),
                        "--tablesize", str(tmp_path / "none.csv")])
     assert rc == 0
     names = ["case2-s1_learning", "case2-s1_V", "case2-s1_mu", "case2-s1_sigma",
