@@ -1,7 +1,9 @@
 """rlarm_tables - read a trained-tables file (OUT/tables.bin) and evaluate its CMAC.
 
-The file format is trainer/io/tables.h's; the lookup is include/rlarm_cmac.h's, in
-float32 arithmetic as the C code does it, vectorized over any number of states:
+The file format is trainer/io/tables.h's, taken from tables_format.json beside this
+file (`build/rlarm tables-format`, from the header's one field list; make check
+compares the two). The lookup is include/rlarm_cmac.h's, in float32 arithmetic as
+the C code does it, vectorized over any number of states:
 
     t = Tables.load("runs/last/tables.bin")   # checks magic, version, sizes, CRC-32
     out = t.read(x)       # x[..., 4] = (theta1, theta1dot, theta2, theta2dot)
@@ -16,16 +18,26 @@ element of tiling k = min((f + k) // K, q - 1). The cell of tiling k is
 A function's output is the sum, in tiling order 0..K-1, of its K weights.
 """
 
+import json
+import os
 import struct
 import zlib
 
 import numpy as np
 
-MAGIC = b"RLARMTB\0"
-VERSION = 1
-KINDS = {0: "tables", 1: "checkpoint"}
-MODELS = {0: "paper", 1: "rigid"}
-FUNC_NAMES = ("V", "mu1", "mu2", "sigma1", "sigma2")
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "tables_format.json")) as _fh:
+    FORMAT = json.load(_fh)
+MAGIC = FORMAT["magic"].encode("ascii") + b"\0"
+VERSION = FORMAT["version"]
+KINDS = dict(enumerate(FORMAT["kinds"]))
+MODELS = dict(enumerate(FORMAT["models"]))
+FUNC_NAMES = tuple(FORMAT["functions"])
+JOINTS = FORMAT["joints"]
+HEADER_BYTES = FORMAT["header_bytes"]
+_CODE = {"u32": "I", "u64": "Q", "f32": "f"}        # struct's codes
+_DTYPE = {"u32": "<u4", "u64": "<u8", "f32": "<f4"}  # numpy's
+# header fields whose Python name differs (a keyword, or the paper's letters)
+_ATTR = {"lambda": "lambda_", "k": "K", "funcs": "F"}
 
 FNV_OFFSET = 2166136261
 FNV_PRIME = 16777619
@@ -75,26 +87,26 @@ class Tables:
             if len(data) < n:
                 raise TablesError("%s: truncated: %d bytes, %s needs %d" % (name, len(data), what, n))
 
-        need(36, "the header")
-        if data[:8] != MAGIC:
+        need(HEADER_BYTES, "the header")
+        h = unpack_header(data)
+        if h["magic"] != MAGIC:
             raise TablesError("%s: bad magic %r, expected %r: not an rlarm tables file"
-                              % (name, data[:8], MAGIC))
-        version, kind, joints, K, F, size, hashed = struct.unpack_from("<7I", data, 8)
+                              % (name, h["magic"], MAGIC))
+        version, kind, joints, K, F, size, hashed = (h[k] for k in (
+            "version", "kind", "joints", "k", "funcs", "size", "hashed"))
         if version != VERSION:
             raise TablesError("%s: format version %d, this reader knows version %d"
                               % (name, version, VERSION))
         if kind not in KINDS:
             raise TablesError("%s: kind %d is not 0 (tables) or 1 (checkpoint)" % (name, kind))
-        if not 1 <= joints <= 8:
-            raise TablesError("%s: joints %d not in 1..8" % (name, joints))
+        if joints != JOINTS:
+            raise TablesError("%s: %d joints, this format has %d" % (name, joints, JOINTS))
         if F != 1 + 2 * joints:
             raise TablesError("%s: %d functions per cell, expected 1 + 2 * %d" % (name, F, joints))
         if not 1 <= K <= 64:
             raise TablesError("%s: K = %d not in 1..64" % (name, K))
         N = 2 * joints
-        head = 36 + 12 * N + 16 + 4 + 4 + 4 + 4 + 32 + 4 + 8 + 4 + 8 + 8 + 4 + 4
-        total = head + 4 * size * F + 4
-        need(head, "the header")
+        total = HEADER_BYTES + 4 * size * F + 4
         if len(data) != total:
             raise TablesError("%s: %d bytes, a file of %d cells x %d functions has %d"
                               % (name, len(data), size, F, total))
@@ -103,20 +115,10 @@ class Tables:
         if crc != crc_stored:
             raise TablesError("%s: CRC-32 mismatch: stored 0x%08x, computed 0x%08x (corrupted file)"
                               % (name, crc_stored, crc))
-        off = 36
-        lo = np.frombuffer(data, "<f4", N, off); off += 4 * N
-        width = np.frombuffer(data, "<f4", N, off); off += 4 * N
-        q = np.frombuffer(data, "<u4", N, off).astype(np.int64); off += 4 * N
-        preset = data[off:off + 16].split(b"\0", 1)[0].decode("ascii", "replace"); off += 16
-        scenario_hash, model = struct.unpack_from("<2I", data, off); off += 8
-        dt, torque_max = struct.unpack_from("<2f", data, off); off += 8
-        params = struct.unpack_from("<8f", data, off); off += 32
-        queue_len, = struct.unpack_from("<I", data, off); off += 4
-        seed, = struct.unpack_from("<Q", data, off); off += 8
-        cycles, = struct.unpack_from("<I", data, off); off += 4
-        off += 8 + 8 + 4 + 4  # PRNG state: not needed here
-        assert off == head
-        w = np.frombuffer(data, "<f4", size * F, head).astype(np.float32).reshape(size, F)
+        lo, width = h["lo"], h["width"]
+        q = h["q"].astype(np.int64)
+        preset = h["preset"].split(b"\0", 1)[0].decode("ascii", "replace")
+        w = np.frombuffer(data, "<f4", size * F, HEADER_BYTES).astype(np.float32).reshape(size, F)
 
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(width)) and np.all(width > 0)):
             raise TablesError("%s: lo must be finite and width finite and > 0" % name)
@@ -132,16 +134,10 @@ class Tables:
         stride = np.ones(N, dtype=np.int64)
         for i in range(1, N):
             stride[i] = stride[i - 1] * q[i - 1]
-        names = ("alpha", "beta", "lambda_", "gamma", "sigma_init", "sigma_min", "sigma_max",
-                 "mu_max")
-        meta = dict(name=name, version=version, kind=KINDS[kind], joints=joints, K=K, F=F,
-                    N=N, size=size, hashed=hashed, lo=lo.copy(), width=width.copy(), q=q,
-                    cells=cells, stride=stride,
-                    scale=(np.float32(K) / width).astype(np.float32),
-                    preset=preset, scenario_hash=scenario_hash,
-                    model=MODELS.get(model, str(model)), dt=dt, torque_max=torque_max,
-                    queue_len=queue_len, seed=seed, cycles=cycles, crc=crc)
-        meta.update(zip(names, params))
+        meta = {_ATTR.get(k, k): v for k, v in h.items() if k != "magic"}
+        meta.update(name=name, kind=KINDS[kind], N=N, lo=lo.copy(), width=width.copy(), q=q,
+                    cells=cells, stride=stride, scale=(np.float32(K) / width).astype(np.float32),
+                    preset=preset, model=MODELS.get(h["model"], str(h["model"])), crc=crc)
         return cls(meta, w)
 
     # ---- the CMAC ----------------------------------------------------------------
@@ -183,28 +179,54 @@ class Tables:
                    "hashed" if self.hashed else "direct", self.cycles))
 
 
-def write_tables(path_or_none, *, K, lo, width, q, size, weights, joints=2, kind=0,
+def unpack_header(data):
+    """The header fields of data (FORMAT's list) by name: numbers (numpy arrays
+    for fields of several), bytes for chr fields."""
+    h = {}
+    for f in FORMAT["fields"]:
+        n, off = f["count"], f["offset"]
+        if f["type"] == "chr":
+            h[f["name"]] = bytes(data[off:off + n])
+        elif n == 1:
+            h[f["name"]] = struct.unpack_from("<" + _CODE[f["type"]], data, off)[0]
+        else:
+            h[f["name"]] = np.frombuffer(data, _DTYPE[f["type"]], n, off).copy()
+    return h
+
+
+def pack_header(h):
+    """The header bytes of fields h (by FORMAT's names; chr fields NUL padded)."""
+    b = bytearray()
+    for f in FORMAT["fields"]:
+        n, v = f["count"], h[f["name"]]
+        if f["type"] == "chr":
+            b += bytes(v)[:n].ljust(n, b"\0")
+        else:
+            b += struct.pack("<%d%s" % (n, _CODE[f["type"]]), *np.atleast_1d(v).tolist())
+    assert len(b) == HEADER_BYTES
+    return bytes(b)
+
+
+PARAM_NAMES = ("alpha", "beta", "lambda", "gamma", "sigma_init", "sigma_min", "sigma_max",
+               "mu_max")
+
+
+def write_tables(path_or_none, *, K, lo, width, q, size, weights, kind=0,
                  preset="test", scenario_hash=0, model=0, dt=0.02, torque_max=20.0,
                  params=(0.1, 0.1, 0.5, 0.95, 10.0, 1.0, 10.0, 20.0), queue_len=5, seed=1,
                  cycles=0, version=VERSION, crc=None):
     """Write (and return) a tables file in trainer/io/tables.h's format: for tests and
     for tools that make tables. weights is [size, 1 + 2*joints]. crc=None computes it."""
-    N = 2 * joints
-    F = 1 + 2 * joints
-    cells = int(np.prod(q))
-    hashed = 1 if size < K * cells else 0
-    b = bytearray(MAGIC)
-    b += struct.pack("<7I", version, kind, joints, K, F, size, hashed)
-    b += np.asarray(lo, "<f4").tobytes() + np.asarray(width, "<f4").tobytes()
-    b += np.asarray(q, "<u4").tobytes()
-    b += preset.encode("ascii")[:15].ljust(16, b"\0")
-    b += struct.pack("<2I2f", scenario_hash, model, dt, torque_max)
-    b += struct.pack("<8f", *params)
-    b += struct.pack("<IQI", queue_len, seed, cycles)
-    b += struct.pack("<QQfI", 0x853C49E6748FEA9B, 0xDA3E39CB94B95BDB, 0.0, 0)
-    w = np.asarray(weights, "<f4").reshape(size, F)
-    assert len(b) == 36 + 12 * N + 104
-    b += w.tobytes()
+    F = len(FUNC_NAMES)
+    hashed = 1 if size < K * int(np.prod(q)) else 0
+    h = dict(magic=MAGIC, version=version, kind=kind, joints=JOINTS, k=K, funcs=F, size=size,
+             hashed=hashed, lo=np.float32(lo), width=np.float32(width), q=q,
+             preset=preset.encode("ascii")[:15], scenario_hash=scenario_hash, model=model, dt=dt,
+             torque_max=torque_max, queue_len=queue_len, seed=seed, cycles=cycles,
+             prng_state=0x853C49E6748FEA9B, prng_inc=0xDA3E39CB94B95BDB, prng_spare=0.0,
+             prng_has_spare=0, **dict(zip(PARAM_NAMES, params)))
+    b = bytearray(pack_header(h))
+    b += np.asarray(weights, "<f4").reshape(size, F).tobytes()
     b += struct.pack("<I", (zlib.crc32(bytes(b)) & M32) if crc is None else crc)
     if path_or_none is not None:
         with open(path_or_none, "wb") as fh:

@@ -1,11 +1,14 @@
 # tools.mk - analysis and figures (issue 4); included by the top-level Makefile.
 #
-#   make figures        every figure of the last `make train` (runs/last), the Case 1 /
-#                       Case 2 overlay (training runs/case1-s1 and runs/case2-s1 first
-#                       if missing) and the table-size study if it exists, into $(FIG_DIR)
+#   make figures        every figure the README promises, into $(FIG_DIR): those of the
+#                       last `make train` (runs/last), of runs/case1-s1 (the paper's Case 1
+#                       figures 4-7) and runs/case2-s1 (Case 2, figures 8-21), training
+#                       either first if it is missing; the Case 1 / Case 2 overlay; the
+#                       table-size study if it exists
 #   make summary        the Markdown summary of every run under runs/ beside the paper
 #   make readme-figures the main figures copied into tools/readme/ (for the README)
 #   make check-py       the Python tools' tests (part of `make check`)
+#   make check-format   tools/tables_format.json is `rlarm tables-format` (part of `make check`)
 #
 # Variables: FIG_DIR (runs/figures), FIG_FORMAT (png|svg), FIG_SCENARIO (the scenario
 # file the runs used, if not the default), FIG_RUNS (more runs to draw, besides runs/last).
@@ -17,7 +20,7 @@ FIG_RUNS     ?=
 FIG_TABLESIZE ?= runs/tablesize/tablesize.csv
 TOOLS_PY     := $(wildcard tools/*.py tools/tests/*.py)
 
-.PHONY: figures summary readme-figures check-py deps-figures
+.PHONY: figures summary readme-figures check-py check-format deps-figures
 
 deps-figures:
 	@$(DEPS) figures
@@ -25,15 +28,15 @@ deps-figures:
 
 # runs/last is recorded before the overlay's runs are trained, and pointed back at
 # the same run afterwards, so that "the last make train" stays the one you ran.
-figures: deps-figures
+figures: deps-figures $(BUILD)/rlarm
 	@if [ ! -e runs/last/log.csv ]; then \
 	    echo "figures: no runs/last: running make train first"; \
 	    $(MAKE) --no-print-directory train || exit 1; \
 	fi; \
 	last=$$(readlink runs/last); \
 	for c in case1 case2; do \
-	    if [ ! -e runs/$$c-s1/log.csv ]; then \
-	        echo "figures: no runs/$$c-s1 for the Case 1 / Case 2 overlay: make train CASE=$$c SEED=1"; \
+	    if [ ! -e runs/$$c-s1/tables.bin ]; then \
+	        echo "figures: no runs/$$c-s1 (the paper's $$c figures and the overlay): training it first, make train CASE=$$c SEED=1"; \
 	        $(MAKE) --no-print-directory train CASE=$$c SEED=1 || exit 1; \
 	    fi; \
 	done; \
@@ -41,20 +44,28 @@ figures: deps-figures
 	    ln -sfn "$$last" runs/last && echo "figures: runs/last points at $$last again"; \
 	fi; \
 	compare=$$(for d in runs/case*-s*; do [ -f $$d/log.csv ] && echo $$d; done); \
-	$(PYTHON) tools/figures.py --run runs/last $(foreach r,$(FIG_RUNS),--run $(r)) \
+	$(PYTHON) tools/figures.py --run runs/last --run runs/case1-s1 --run runs/case2-s1 \
+	    $(foreach r,$(FIG_RUNS),--run $(r)) \
 	    --compare $$compare --tablesize $(FIG_TABLESIZE) --out $(FIG_DIR) \
 	    --format $(FIG_FORMAT) --rlarm $(BUILD)/rlarm $(if $(FIG_SCENARIO),--scenario $(FIG_SCENARIO))
 
-summary: deps-figures
+summary: deps-figures $(BUILD)/rlarm
 	@runs=$$(for d in runs/*/; do [ -f $${d}log.csv ] && echo $${d%/}; done); \
 	if [ -z "$$runs" ]; then echo "summary: no run with a log.csv under runs/ (make train first)" >&2; exit 1; fi; \
-	$(PYTHON) tools/summary.py $$runs
+	$(PYTHON) tools/summary.py --rlarm $(BUILD)/rlarm $$runs
 
 readme-figures: figures
 	$(PYTHON) tools/figures.py --copy-main tools/readme --out $(FIG_DIR)
 
-check-py: deps-check
+check-py: deps-check $(BUILD)/rlarm
 	@[ -n "$(PYTHON)" ] || { echo "check-py: no python3 with numpy (apt-get install python3-numpy)" >&2; exit 1; }
-	$(PYTHON) -m pytest -q -p no:cacheprovider tools/tests
+	RLARM=$(abspath $(BUILD)/rlarm) $(PYTHON) -m pytest -q -p no:cacheprovider tools/tests
 
-CHECK_EXTRA += check-py
+# The Python reader takes the tables layout from tools/tables_format.json: it must be
+# what this build's TBL_HEADER_FIELDS says (regenerate: build/rlarm tables-format > it).
+check-format: $(BUILD)/rlarm
+	@./$(BUILD)/rlarm tables-format | cmp -s - tools/tables_format.json || { \
+	    echo "check-format: tools/tables_format.json is not \`$(BUILD)/rlarm tables-format\`: regenerate it" >&2; exit 1; }
+	@echo "check-format: tools/tables_format.json is the build's layout"
+
+CHECK_EXTRA += check-py check-format
