@@ -70,7 +70,7 @@ static double timed_cycles(trainer_t *t, long cycles, uint64_t *steps)
     memset(&st, 0, sizeof st);
     const double t0 = cpu_now();
     for (long c = 0; c < cycles; c++)
-        trainer_cycle(t, 5000u, &st);
+        trainer_cycle(t, TRAIN_CYCLE_TRIALS, &st);
     *steps += st.steps;
     return cpu_now() - t0;
 }
@@ -151,7 +151,7 @@ int cmd_bench(int argc, char **argv)
                  share = median(sim_share, REPS);
     printf("case2 training loop, %ld cycles after %ld warm-up cycles (%.1f steps/trial),\n"
            "median of %d repetitions:\n", cycles, warm,
-           (double)steps / (double)(cycles * 5000), REPS);
+           (double)steps / (double)(cycles * TRAIN_CYCLE_TRIALS), REPS);
     printf("  whole loop (simulation, checks, CMAC, learning): %.2f M steps/s  %.0f ns/step"
            "  (target >= 2.0, aim 3.5)\n", mt * 1e-6, 1e9 / mt);
     printf("  simulation alone (arm_step replayed):            %.2f M steps/s  %.0f ns/step\n",

@@ -3,6 +3,7 @@
 #include <stdio.h>
 
 #include "app/cli.h"
+#include "io/path.h"
 #include "io/scenario_file.h"
 #include "sim/cspace.h"
 
@@ -13,7 +14,7 @@ typedef struct {
 } cspace_opts_t;
 
 static const cli_opt_t cspace_opts[] = {
-    {"--scenario", CLI_STRING, "FILE", offsetof(cspace_opts_t, scenario), 0, 4096, 0, NULL, NULL,
+    {"--scenario", CLI_STRING, "FILE", offsetof(cspace_opts_t, scenario), 0, IO_NAME_MAX, 0, NULL, NULL,
      0, "the scenario file (default: the built-in scenario)"},
 };
 

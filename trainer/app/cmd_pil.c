@@ -19,6 +19,7 @@
 #include "io/clock.h"
 #include "io/core_status.h"
 #include "io/ctab.h"
+#include "io/path.h"
 #include "io/pil_link.h"
 #include "io/tables.h"
 #include "learn/eval.h"
@@ -98,23 +99,6 @@ static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v
     return 0;
 }
 
-typedef struct {
-    int success, collision, timeout;
-} counts_t;
-
-static void count(const eval_result_t *r, int n, counts_t *c)
-{
-    memset(c, 0, sizeof *c);
-    for (int i = 0; i < n; i++) {
-        if (r[i].outcome == RL_EV_SUCCESS)
-            c->success++;
-        else if (r[i].outcome == RL_EV_NONE)
-            c->timeout++;
-        else
-            c->collision++;
-    }
-}
-
 /* Options as parsed. */
 typedef struct {
     const char *tables, *elf, *qemu, *scenario; /* --tables, --firmware, --qemu, --scenario */
@@ -127,17 +111,17 @@ static const char *const formats[] = {"f32", "i16", NULL};
 
 #define O(f) offsetof(pil_opts_t, f)
 static const cli_opt_t pil_opts[] = {
-    {"--tables", CLI_STRING, "FILE", O(tables), 0, 4096, 0, NULL, NULL, 0,
+    {"--tables", CLI_STRING, "FILE", O(tables), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "trained tables (default runs/last/tables.bin)"},
     {"--format", CLI_ENUM, NULL, O(format), 0, 0, 0, formats, NULL, 0,
      "the controller's tables: float32 or int16 quantized (default f32)"},
-    {"--firmware", CLI_STRING, "ELF", O(elf), 0, 4096, 0, NULL, NULL, 0,
+    {"--firmware", CLI_STRING, "ELF", O(elf), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "also run ELF under qemu in closed loop: processor in the loop"},
-    {"--qemu", CLI_STRING, "PATH", O(qemu), 0, 4096, 0, NULL, NULL, 0,
+    {"--qemu", CLI_STRING, "PATH", O(qemu), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "the qemu to run (default qemu-system-arm)"},
     {"--csv", CLI_FLAG, NULL, O(csv), 0, 0, 0, NULL, NULL, 0,
      "print one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts"},
-    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, 4096, 0, NULL, NULL, 0,
+    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "the scenario the tables were trained for (default: the built-in one)"},
 };
 #undef O
@@ -210,8 +194,8 @@ int cmd_pil(int argc, char **argv)
         eval_run(&scn, &starts[i], eval_greedy, &g, NULL, NULL, &gr);
         greedy_same += gr.outcome == host_res[i].outcome && gr.steps == host_res[i].steps;
     }
-    counts_t hc;
-    count(host_res, n, &hc);
+    eval_tally_t hc;
+    eval_tally(starts, host_res, n, 0, &hc);
     if (csv) {
         printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * 2u * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
                format, hc.success, hc.collision, hc.timeout, n);

@@ -13,8 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sim/arm.h"
 #include "app/cli.h"
+#include "io/path.h"
+#include "sim/arm.h"
 
 #define SIM_CMD "simulate"
 #define SIM_MAX_STEPS 1000000L
@@ -40,7 +41,7 @@ static const cli_opt_t sim_opts[] = {
      NULL, NULL, 1, "initial angles (rad, each within 1000) and rates (rad/s)"},
     {"--torque", CLI_DOUBLES, "T1,T2", O(torque), -SIM_MAX_TORQUE, SIM_MAX_TORQUE, 2, NULL, NULL,
      0, "constant torques for every step, Nm (this or --torques)"},
-    {"--torques", CLI_STRING, "FILE", O(file), 0, 4096, 0, NULL, NULL, 0,
+    {"--torques", CLI_STRING, "FILE", O(file), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "one 'tau1,tau2' line per control step, at least N lines (this or --torque)"},
     {"--steps", CLI_INT, "N", O(steps), 0, SIM_MAX_STEPS, 0, NULL, NULL, 1,
      "control steps to integrate"},

@@ -15,6 +15,7 @@
 #include "io/clock.h"
 #include "io/core_status.h"
 #include "io/csv.h"
+#include "io/path.h"
 #include "io/scenario_file.h"
 #include "io/tables.h"
 #include "learn/train.h"
@@ -55,7 +56,7 @@ static const cli_opt_t train_opts[] = {
      "cycles of the whole run (default 200)"},
     {"--trials", CLI_UINT, "N", O(trials), 1, 1000000, 0, NULL, NULL, 0,
      "trials per cycle (default 5000)"},
-    {"--out", CLI_STRING, "DIR", O(out), 0, 1000, 0, NULL, NULL, 0,
+    {"--out", CLI_STRING, "DIR", O(out), 0, IO_DIR_MAX, 0, NULL, NULL, 0,
      "the run folder (default runs/<preset>-s<seed>)"},
     {"--resume", CLI_FLAG, NULL, O(resume), 0, 0, 0, NULL, NULL, 0,
      "continue from DIR/checkpoint.bin up to --cycles"},
@@ -64,7 +65,7 @@ static const cli_opt_t train_opts[] = {
      "cycles between checkpoints (default 5)"},
     {"--size", CLI_UINT, "CELLS", O(size), 64, RLARM_CMAC_CAPACITY, 0, NULL, NULL, 0,
      "hash into CELLS cells, a power of two (default: direct, no hashing)"},
-    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, 4096, 0, NULL, NULL, 0,
+    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "the scenario file (default: the built-in scenario)"},
     {"--model", CLI_ENUM, NULL, O(model), 0, 0, 0, arm_model_name, NULL, 0,
      "dynamics (default: the scenario's, paper)"},
@@ -91,7 +92,7 @@ typedef struct {
     preset_t preset;
     trainer_t t;
     tbl_meta_t meta;
-    char dir[1024], log_path[1100], ckpt_path[1100], tables_path[1100];
+    char dir[IO_DIR_MAX + 1], log_path[IO_PATH_MAX], ckpt_path[IO_PATH_MAX], tables_path[IO_PATH_MAX];
 } run_t;
 
 static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
@@ -111,7 +112,7 @@ static int set_paths(run_t *r)
 /* mkdir -p */
 static int make_dirs(const char *path)
 {
-    char buf[1024];
+    char buf[IO_PATH_MAX];
     snprintf(buf, sizeof buf, "%s", path);
     for (char *p = buf + 1;; p++) {
         const char c = *p;
@@ -158,7 +159,7 @@ static int save(run_t *r, const char *path, uint32_t kind, uint32_t cycles)
  * the run folder: the files they were to replace are intact (the rename never came). */
 static void remove_stale_temps(const char *dir)
 {
-    char pattern[1100];
+    char pattern[IO_PATH_MAX];
     glob_t g;
     snprintf(pattern, sizeof pattern, "%s/*.bin.tmp.*", dir);
     if (glob(pattern, 0, NULL, &g) != 0)
@@ -270,7 +271,7 @@ int cmd_train(int argc, char **argv)
     char err[512];
     uint32_t done = 0;
     memset(&r, 0, sizeof r);
-    r.o = (train_opts_t){1, 1, 200, 5000, 5, 0, NULL, NULL, -1, -1, -1, 0, 0, 0};
+    r.o = (train_opts_t){1, 1, 200, TRAIN_CYCLE_TRIALS, 5, 0, NULL, NULL, -1, -1, -1, 0, 0, 0};
     const int prc = cli_parse(&cli_train, argc, argv, &r.o, NULL);
     if (prc != 0)
         return cli_exit(prc);

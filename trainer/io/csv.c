@@ -1,5 +1,6 @@
 /* csv.c - the CSV files of a run (see csv.h). */
 #include "io/csv.h"
+#include "io/path.h"
 
 #include <errno.h>
 #include <math.h>
@@ -24,7 +25,7 @@ int csv_log_truncate(const char *path, uint32_t cycles, char *err, size_t errlen
         snprintf(err, errlen, "%s: cannot open to resume: %s", path, strerror(errno));
         return -1;
     }
-    char tmp[1200], line[1024];
+    char tmp[IO_PATH_MAX], line[1024];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     FILE *out = fopen(tmp, "w");
     if (!out) {
@@ -53,7 +54,7 @@ int csv_log_truncate(const char *path, uint32_t cycles, char *err, size_t errlen
 int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t *res, int n,
                    char *err, size_t errlen)
 {
-    char path[1100];
+    char path[IO_PATH_MAX];
     snprintf(path, sizeof path, "%s/eval.csv", dir);
     FILE *f = fopen(path, "w");
     if (!f) {

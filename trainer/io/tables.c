@@ -11,6 +11,7 @@
 
 #include "io/core_status.h"
 #include "io/crc32.h"
+#include "io/path.h"
 #include "io/scenario_file.h"
 
 /* ---- little-endian byte buffer ------------------------------------------ */
@@ -204,7 +205,7 @@ static int write_all(int fd, const unsigned char *p, size_t n)
 /* fsync the folder holding path, best effort (some file systems refuse it). */
 static void sync_dir(const char *path)
 {
-    char dir[4096];
+    char dir[IO_PATH_MAX];
     const char *slash = strrchr(path, '/');
     if (!slash)
         snprintf(dir, sizeof dir, ".");
@@ -247,7 +248,7 @@ int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err
     put_u32(&b, crc32_ieee(0, b.p, b.n));
 
     /* Atomic replace: a crash leaves either the old file or the new one. */
-    char tmp[4096];
+    char tmp[IO_PATH_MAX];
     if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
         free(b.p);
         return fail(err, errlen, TBL_E_IO, path, "path too long");
