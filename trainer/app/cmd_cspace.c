@@ -33,8 +33,7 @@ int cmd_cspace(int argc, char **argv)
     const int prc = cli_parse(&cli_cspace, argc, argv, &o, NULL);
     if (prc != 0)
         return cli_exit(prc);
-    scn_default(&scn);
-    if (o.scenario && scn_load(&scn, o.scenario, err, sizeof err) != 0)
+    if (scn_open(&scn, o.scenario, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
     cspace_build(&map, &scn);
     puts("i1,i2,theta1,theta2,label");

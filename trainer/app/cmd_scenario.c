@@ -39,8 +39,7 @@ int cmd_scenario(int argc, char **argv)
     const int prc = cli_parse(&cli_scenario, argc, argv, &o, NULL);
     if (prc != 0)
         return cli_exit(prc);
-    scn_default(&s);
-    if (o.scenario && scn_load(&s, o.scenario, err, sizeof err) != 0)
+    if (scn_open(&s, o.scenario, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
     double ik[2][2];
     const int inside = arm_ik(&s, s.dest, ik);

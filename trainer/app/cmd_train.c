@@ -275,8 +275,7 @@ int cmd_train(int argc, char **argv)
     const int prc = cli_parse(&cli_train, argc, argv, &r.o, NULL);
     if (prc != 0)
         return cli_exit(prc);
-    scn_default(&r.scn);
-    if (r.o.scenario && scn_load(&r.scn, r.o.scenario, err, sizeof err) != 0)
+    if (scn_open(&r.scn, r.o.scenario, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
     if (r.o.model >= 0)
         r.scn.model = (arm_model_t)r.o.model;

@@ -270,3 +270,9 @@ unsigned long scn_hash(const scenario_t *s)
         n = cap - 1; /* cannot happen: 2 KB holds 46 lines of at most 36 characters */
     return (unsigned long)crc32_ieee(0, buf, n); /* CRC-32 of crc32.h */
 }
+
+int scn_open(scenario_t *s, const char *path, char *err, size_t errlen)
+{
+    scn_default(s);
+    return path ? scn_load(s, path, err, errlen) : 0;
+}

@@ -21,6 +21,10 @@
  * line, field and allowed range into err (size errlen). Returns 0 on success. */
 int scn_load(scenario_t *s, const char *path, char *err, size_t errlen);
 
+/* The scenario a command runs on: scn_default, then the file path over it when path
+ * is not NULL (scn_load). 0, or -1 with the message in err. */
+int scn_open(scenario_t *s, const char *path, char *err, size_t errlen);
+
 /* A stable 32-bit hash of every field (CRC-32 of a canonical text form): stored in
  * tables and checkpoints so that a file is only used with the scenario it was made for. */
 unsigned long scn_hash(const scenario_t *s);

@@ -438,8 +438,7 @@ int tbl_load(const char *path, tbl_meta_t *meta, float *w, size_t cap, char *err
 int tbl_open(const char *tables, const char *scn_path, scenario_t *scn, tbl_meta_t *meta,
              float *w, size_t cap, char *err, size_t errlen)
 {
-    scn_default(scn);
-    if (scn_path && scn_load(scn, scn_path, err, errlen) != 0)
+    if (scn_open(scn, scn_path, err, errlen) != 0)
         return TBL_E_SCENARIO;
     const int rc = tbl_load(tables, meta, w, cap, err, errlen);
     if (rc != 0)
