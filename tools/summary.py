@@ -77,7 +77,9 @@ def load_run(path, rlarm=None):
     r = dict(path=path, name=os.path.basename(os.path.realpath(path)))
     r["case"], r["seed"] = run_case(path)
     s = rlarm_io.summary(rlarm, path)
-    r["curve"], r["paper"], r["eval"] = s["curve"], s["paper"], eval_stats(s["eval"])
+    r["curve"], r["eval"] = s["curve"], eval_stats(s["eval"])
+    # the paper's row belongs to the group named after its preset (not rigid-s1, soft-s1)
+    r["paper"] = s["paper"] if s["preset"] == r["case"] else None
     return r
 
 
@@ -114,8 +116,9 @@ def training_table(groups, spread):
 
 def eval_table(groups, spread):
     out = ["| case | runs | starts (reachable / all) | success % reachable | success % all | "
-           "collision % all | timeout % all | arrival speed at success (rad/s) | torque change (Nm/step) | motion1 | motion2 |",
-           "|---|---|---|---|---|---|---|---|---|---|---|"]
+           "collision % all | timeout % all | steps at success | arrival speed at success (rad/s) | "
+           "torque change (Nm/step) | motion1 | motion2 |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     any_eval = False
     for case, runs in groups:
         runs = [r for r in runs if r["eval"] is not None]
@@ -127,7 +130,7 @@ def eval_table(groups, spread):
         for label, rr in rows:
             es = [r["eval"] for r in rr]
             agg = label == case and len(runs) > 1
-            out.append("| %s | %d | %s / %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            out.append("| %s | %d | %s / %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                 ("**%s** (%s)" % (label, "mean ± std" if spread == "std" else "mean [min-max]"))
                 if agg else label, len(es),
                 aggregate([e["n_reach"] for e in es], spread),
@@ -136,6 +139,7 @@ def eval_table(groups, spread):
                 aggregate([e["success_all"] for e in es], spread, "%.1f"),
                 aggregate([e["collision_all"] for e in es], spread, "%.1f"),
                 aggregate([e["timeout_all"] for e in es], spread, "%.1f"),
+                aggregate([e["steps_success"] for e in es], spread, "%.1f"),
                 aggregate([e["arrival"] for e in es], spread, "%.2f"),
                 aggregate([e["chatter"] for e in es], spread, "%.2f"),
                 _motion(es[0]["motion1"]) if len(es) == 1 else
@@ -147,7 +151,7 @@ def eval_table(groups, spread):
             m1, m2 = ("success, %d steps" % p["motions"][m] if m in p["motions"] else "-"
                       for m in ("motion1", "motion2"))
             speed = "\"very high\" (Section 9.3)" if case == "case2" else "-"
-            out.append("| paper %s | - | - | - | - | - | - | %s | - | %s | %s |"
+            out.append("| paper %s | - | - | - | - | - | - | - | %s | - | %s | %s |"
                        % (case, speed, m1, m2))
     return out if any_eval else []
 
