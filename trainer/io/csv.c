@@ -1,12 +1,13 @@
 /* csv.c - the CSV files of a run (see csv.h). */
 #include "io/csv.h"
-#include "io/path.h"
 
 #include <errno.h>
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+
+#include "io/numlist.h"
+#include "io/path.h"
 
 int csv_log_row(FILE *log, uint32_t cycle, const train_stats_t *s, double wall)
 {
@@ -168,11 +169,10 @@ static int rd_uint(rd_t *r, const char *col, unsigned long long max, unsigned lo
 static int rd_double(rd_t *r, const char *col, int empty_ok, double *v)
 {
     const char *s = rd_text(r);
-    char *end;
     *v = 0.0;
     if (s && !*s && empty_ok)
         return 0;
-    if (!s || !*s || (*v = strtod(s, &end), *end) || !isfinite(*v))
+    if (!s || numlist_parse(s, 1, 0, v) != 0)
         return rd_fail(r, col, "not a finite number");
     return 0;
 }
