@@ -242,16 +242,17 @@ int csv_eval_read(const char *path, eval_start_t *st, eval_result_t *res, int ma
         eval_start_t *e = &st[k];
         eval_result_t *o = &res[k];
         const char *name = rd_text(&r);
-        if (!name || !*name || strlen(name) >= sizeof e->name)
+        const size_t len = name ? strlen(name) : 0;
+        if (len == 0 || len >= sizeof e->name)
             return rd_close(&r, rd_fail(&r, "start", "a name of 1 to 15 characters"));
         memset(e->name, 0, sizeof e->name);
-        strcpy(e->name, name);
+        memcpy(e->name, name, len);
         if (rd_double(&r, "theta1", 0, &e->th[0]) || rd_double(&r, "theta2", 0, &e->th[1]))
             return rd_close(&r, -1);
         const char *label = rd_text(&r);
-        if (!label || (strcmp(label, "reachable") && strcmp(label, "trapped")))
+        if (!label || (strcmp(label, "reachable") != 0 && strcmp(label, "trapped") != 0))
             return rd_close(&r, rd_fail(&r, "label", "not reachable or trapped"));
-        e->label = !strcmp(label, "reachable") ? CS_REACHABLE : CS_TRAPPED;
+        e->label = strcmp(label, "reachable") == 0 ? CS_REACHABLE : CS_TRAPPED;
         const char *out = rd_text(&r);
         const int kind = out ? outcome_of(out) : -1;
         if (kind < 0)
