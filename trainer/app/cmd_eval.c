@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "app/cli.h"
+#include "app/evalset.h"
 #include "app/report.h"
 #include "io/csv.h"
 #include "io/path.h"
@@ -16,8 +17,7 @@
 
 #define CMD "eval"
 
-static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
-static eval_start_t starts[EVAL_MAX_STARTS];
+static evalset_t set;
 static eval_result_t results[EVAL_MAX_STARTS];
 static summary_cycle_t cycles[TRAIN_MAX_CYCLES];
 
@@ -102,21 +102,18 @@ int cmd_eval(int argc, char **argv)
     const char *tables = o.tables, *out = o.out, *trace = o.trace, *scn_path = o.scenario;
     const long n_random = o.n_random, seed = o.seed;
     const int summary = o.summary;
-    static scenario_t scn;
-    static cspace_t map;
-    tbl_meta_t meta;
+    if (evalset_open(&set, CMD, tables, scn_path, (int)n_random, (unsigned long)seed) != 0)
+        return EXIT_BADARG;
+    const scenario_t *scn = &set.scn;
+    const tbl_meta_t *meta = &set.meta;
+    const eval_start_t *starts = set.starts;
+    const int n = set.n;
     char err[512];
-    if (tbl_open(tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0], err,
-                 sizeof err) != 0)
-        return cli_error(CMD, "%s", err);
     if (out && !trace)
         trace = "motion1,motion2"; /* Section 8.4's two motions, for the figures */
-    cspace_build(&map, &scn);
-    const int n = eval_starts(&scn, &map, (int)n_random, (unsigned long)seed, starts,
-                              EVAL_MAX_STARTS);
     if (trace && check_trace(trace, starts, n) != 0)
         return EXIT_BADARG;
-    eval_greedy_t g = {&meta.layout, weights};
+    eval_greedy_t g = {&meta->layout, set.w};
     for (int i = 0; i < n; i++) {
         FILE *tf = NULL;
         if (out && listed(trace, starts[i].name)) {
@@ -126,7 +123,7 @@ int cmd_eval(int argc, char **argv)
                 return cli_fail(CMD, 1, "%s: cannot write: %s", path, strerror(errno));
             fputs(csv_trace_header, tf);
         }
-        eval_run(&scn, &starts[i], eval_greedy, &g, tf ? csv_trace_row : NULL, tf, &results[i]);
+        eval_run(scn, &starts[i], eval_greedy, &g, tf ? csv_trace_row : NULL, tf, &results[i]);
         if (tf && fclose(tf) != 0)
             return cli_fail(CMD, 1, "trace: write failed");
     }
@@ -134,7 +131,7 @@ int cmd_eval(int argc, char **argv)
         return cli_fail(CMD, 1, "%s", err);
     report_t rep = {0};
     rep.dir = out;
-    rep.preset = meta.preset;
+    rep.preset = meta->preset;
     report_set_eval(&rep, starts, results, n);
     if (summary && report_read_log(&rep, cycles, TRAIN_MAX_CYCLES, err, sizeof err) != 0)
         return cli_fail(CMD, 1, "%s", err);
@@ -146,9 +143,9 @@ int cmd_eval(int argc, char **argv)
     }
     for (FILE *f = stdout; f; f = (f == stdout ? sf : NULL)) {
         fprintf(f, "%s, seed %llu, %u cycles, %s model, %u cells%s: greedy evaluation\n",
-                meta.preset, (unsigned long long)meta.seed, meta.cycles,
-                arm_model_name[meta.model], meta.layout.size,
-                meta.layout.hashed ? " (hashed)" : "");
+                meta->preset, (unsigned long long)meta->seed, meta->cycles,
+                arm_model_name[meta->model], meta->layout.size,
+                meta->layout.hashed ? " (hashed)" : "");
         report_eval_text(f, &rep);
         if (summary)
             report_curve_text(f, &rep);

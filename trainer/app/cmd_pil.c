@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "app/cli.h"
+#include "app/evalset.h"
 #include "io/clock.h"
 #include "io/core_status.h"
 #include "io/ctab.h"
@@ -28,8 +29,7 @@
 
 #define CMD "pil"
 
-static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
-static eval_start_t starts[EVAL_MAX_STARTS];
+static evalset_t set;
 static eval_result_t host_res[EVAL_MAX_STARTS];
 
 /* The host policy: ctrl_step, every torque's bits recorded (or compared). */
@@ -144,18 +144,19 @@ int cmd_pil(int argc, char **argv)
     const char *tables = o.tables, *format = formats[o.format], *elf = o.elf, *qemu = o.qemu;
     const char *scn_path = o.scenario;
     const int csv = o.csv;
-    static scenario_t scn;
-    static cspace_t map;
-    tbl_meta_t meta;
-    char err[512];
-    if (tbl_open(tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0], err,
-                 sizeof err) != 0)
-        return cli_error(CMD, "%s", err);
+    /* the fixed start set, no random starts */
+    if (evalset_open(&set, CMD, tables, scn_path, 0, 1ul) != 0)
+        return EXIT_BADARG;
+    const scenario_t *scn = &set.scn;
+    const tbl_meta_t *meta = &set.meta;
+    const float *weights = set.w;
+    const eval_start_t *starts = set.starts;
+    const int n = set.n;
 
     /* The descriptor, as the exporter writes it into the header. */
     static ctab_t ct;
-    const uint32_t size = meta.layout.size;
-    ctab_build(&ct, &meta.layout, weights, o.format == 1 ? CTRL_FMT_I16 : CTRL_FMT_F32,
+    const uint32_t size = meta->layout.size;
+    ctab_build(&ct, &meta->layout, weights, o.format == 1 ? CTRL_FMT_I16 : CTRL_FMT_F32,
                CTAB_MU);
     const ctrl_tables_t *tab = &ct.tab;
     static pil_ctx_t ctx;
@@ -173,25 +174,23 @@ int cmd_pil(int argc, char **argv)
         return cli_error(CMD, "%s: ctrl_init refused the tables: %s", tables,
                          ctrl_status_name(rc));
 
-    cspace_build(&map, &scn);
-    const int n = eval_starts(&scn, &map, 0, 1ul, starts, EVAL_MAX_STARTS);
-    ctx.max_steps = scn.max_steps;
-    ctx.rec = calloc((size_t)n * (size_t)scn.max_steps * 3u, sizeof *ctx.rec);
+    ctx.max_steps = scn->max_steps;
+    ctx.rec = calloc((size_t)n * (size_t)scn->max_steps * 3u, sizeof *ctx.rec);
     if (!ctx.rec)
         return cli_fail(CMD, 1, "out of memory");
 
     /* Host reference; for float tables also the trainer's greedy evaluation. */
     int greedy_same = 0;
     long faults = 0;
-    eval_greedy_t g = {&meta.layout, weights};
+    eval_greedy_t g = {&meta->layout, weights};
     for (int i = 0; i < n; i++) {
         ctrl_reset(&ctx.ctrl);
         ctx.start = i;
         ctx.step = 0;
-        eval_run(&scn, &starts[i], host_policy, &ctx, NULL, NULL, &host_res[i]);
+        eval_run(scn, &starts[i], host_policy, &ctx, NULL, NULL, &host_res[i]);
         faults += (long)ctx.ctrl.faults;
         eval_result_t gr;
-        eval_run(&scn, &starts[i], eval_greedy, &g, NULL, NULL, &gr);
+        eval_run(scn, &starts[i], eval_greedy, &g, NULL, NULL, &gr);
         greedy_same += gr.outcome == host_res[i].outcome && gr.steps == host_res[i].steps;
     }
     eval_tally_t hc;
@@ -204,7 +203,7 @@ int cmd_pil(int argc, char **argv)
     }
     printf("pil %s: %s, %u cells%s: host controller over %d starts: success %d, collision %d, "
            "timeout %d; faulted steps %ld; same outcome and steps as `rlarm eval` at %d/%d\n",
-           format, tables, (unsigned)size, meta.layout.hashed ? " (hashed)" : "", n, hc.success,
+           format, tables, (unsigned)size, meta->layout.hashed ? " (hashed)" : "", n, hc.success,
            hc.collision, hc.timeout, faults, greedy_same, n);
     if (!elf) {
         free(ctx.rec);
@@ -228,11 +227,11 @@ int cmd_pil(int argc, char **argv)
         cli_error(CMD, "%s: unexpected banner '%s': %s", elf, line, pil_strerror(brc));
         bad = 1;
     } else if (pil_file_crc(tables, &crc) != 0 || bn.crc != crc ||
-               bn.layout_id != pil_layout_id(&meta.layout) || bn.format != tab->format ||
+               bn.layout_id != pil_layout_id(&meta->layout) || bn.format != tab->format ||
                bn.size != size) {
         cli_error(CMD, "%s was built from other tables or format (banner '%s'; %s: crc %08x "
                   "layout %08x format %u)",
-                  elf, line, tables, (unsigned)crc, (unsigned)pil_layout_id(&meta.layout),
+                  elf, line, tables, (unsigned)crc, (unsigned)pil_layout_id(&meta->layout),
                   (unsigned)tab->format);
         bad = 1;
     }
@@ -248,7 +247,7 @@ int cmd_pil(int argc, char **argv)
         }
         ctx.start = i;
         ctx.step = 0;
-        if (eval_run(&scn, &starts[i], pil_policy, &ctx, NULL, NULL, &r) != 0) {
+        if (eval_run(scn, &starts[i], pil_policy, &ctx, NULL, NULL, &r) != 0) {
             bad = 1;
             break;
         }
