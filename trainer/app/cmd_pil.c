@@ -4,7 +4,7 @@
  * The host reference runs ctrl_step (the same source the firmware compiles) on
  * descriptor tables built here from the tables file: float32 copied, or int16
  * quantized by ctrl_quantize_i16 exactly as tools/rlarm_export.py does. With
- * --firmware, qemu-system-arm -M mps2-an386 runs the image, its UART0 on qemu's
+ * --firmware, qemu (--machine: mps2-an386, netduinoplus2, virt) runs the image, its UART on qemu's
  * stdio (our pipes); every control step the host sends the state as the hex of
  * its float bits ("S x0 x1 x2 x3"), the firmware answers "T tau0 tau1 flags",
  * the host integrates. Start by start, outcome, steps and every torque's bits must
@@ -16,10 +16,12 @@
 #include <string.h>
 
 #include "app/cli.h"
+#include "app/evalset.h"
 #include "app/pil_learn.h"
 #include "io/clock.h"
 #include "io/core_status.h"
 #include "io/ctab.h"
+#include "io/path.h"
 #include "io/pil_link.h"
 #include "io/scenario_file.h"
 #include "io/tables.h"
@@ -29,8 +31,7 @@
 
 #define CMD "pil"
 
-static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
-static eval_start_t starts[EVAL_MAX_STARTS];
+static evalset_t set;
 static eval_result_t host_res[EVAL_MAX_STARTS];
 
 /* The host policy: ctrl_step, every torque's bits recorded (or compared). */
@@ -100,23 +101,6 @@ static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v
     return 0;
 }
 
-typedef struct {
-    int success, collision, timeout;
-} counts_t;
-
-static void count(const eval_result_t *r, int n, counts_t *c)
-{
-    memset(c, 0, sizeof *c);
-    for (int i = 0; i < n; i++) {
-        if (r[i].outcome == RL_EV_SUCCESS)
-            c->success++;
-        else if (r[i].outcome == RL_EV_NONE)
-            c->timeout++;
-        else
-            c->collision++;
-    }
-}
-
 /* Options as parsed. */
 typedef struct {
     const char *tables, *elf, *qemu, *scenario; /* --tables, --firmware, --qemu, --scenario */
@@ -133,13 +117,13 @@ static const char *const formats[] = {"f32", "i16", NULL};
 
 #define O(f) offsetof(pil_opts_t, f)
 static const cli_opt_t pil_opts[] = {
-    {"--tables", CLI_STRING, "FILE", O(tables), 0, 4096, 0, NULL, NULL, 0,
+    {"--tables", CLI_STRING, "FILE", O(tables), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "trained tables (default runs/last/tables.bin)"},
     {"--format", CLI_ENUM, NULL, O(format), 0, 0, 0, formats, NULL, 0,
      "the controller's tables: float32 or int16 quantized (default f32)"},
-    {"--firmware", CLI_STRING, "ELF", O(elf), 0, 4096, 0, NULL, NULL, 0,
+    {"--firmware", CLI_STRING, "ELF", O(elf), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "also run ELF under qemu in closed loop: processor in the loop"},
-    {"--qemu", CLI_STRING, "PATH", O(qemu), 0, 4096, 0, NULL, NULL, 0,
+    {"--qemu", CLI_STRING, "PATH", O(qemu), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "the qemu to run (default qemu-system-arm)"},
     {"--machine", CLI_ENUM, NULL, O(machine), 0, 0, 0, pil_machines, "--firmware", 0,
      "qemu's board for the image: MPS2 AN386, STM32F405, RISC-V virt (default mps2-an386)"},
@@ -147,11 +131,11 @@ static const cli_opt_t pil_opts[] = {
      "only the first N starts of the fixed set (a shorter fixed run; default all)"},
     {"--csv", CLI_FLAG, NULL, O(csv), 0, 0, 0, NULL, NULL, 0,
      "print one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts"},
-    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, 4096, 0, NULL, NULL, 0,
+    {"--scenario", CLI_STRING, "FILE", O(scenario), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "the scenario the tables were trained for (default: the built-in one)"},
     {"--learn", CLI_UINT, "N", O(learn), 1, 1000000, 0, NULL, NULL, 0,
      "instead: N trials of on-line learning from the tables (host; with --firmware a learn image)"},
-    {"--adapt", CLI_STRING, "FILE", O(adapt), 0, 4096, 0, NULL, "--learn", 0,
+    {"--adapt", CLI_STRING, "FILE", O(adapt), 0, IO_NAME_MAX, 0, NULL, "--learn", 0,
      "the scenario the arm learns on with --learn (default: the tables' own)"},
 };
 #undef O
@@ -160,11 +144,11 @@ const cli_cmd_t cli_pil = {
     CMD, "the firmware's controller in closed loop (host, or qemu: PIL)",
     "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with the tables in\n"
     "float32 or int16 from the fixed start set, on the host. With --firmware, also runs\n"
-    "ELF under qemu (-M --machine) in closed loop and requires the same\n"
-    "outcome, steps and torque bits at every start. --csv's flash_bytes: the mu1 and mu2\n"
-    "tables. --learn N runs ctrl_learn_step over N trials instead (rlarm_ctrl.h), from\n"
-    "random starts, printing the outcomes per 100 trials; with --firmware (a learn image)\n"
-    "every torque and the final weights must equal the host's.",
+    "ELF under qemu (-M --machine) in closed loop and requires the same outcome, steps\n"
+    "and torque bits at every start. --csv's flash_bytes: the mu1 and mu2 tables.\n"
+    "--learn N runs ctrl_learn_step over N trials instead (rlarm_ctrl.h), from random\n"
+    "starts, printing the outcomes per 100 trials; with --firmware (a learn image) every\n"
+    "torque and the final weights must equal the host's.",
     pil_opts, sizeof pil_opts / sizeof pil_opts[0], cmd_pil};
 
 int cmd_pil(int argc, char **argv)
@@ -177,29 +161,30 @@ int cmd_pil(int argc, char **argv)
     const char *tables = o.tables, *format = formats[o.format], *elf = o.elf, *qemu = o.qemu;
     const char *scn_path = o.scenario;
     const int csv = o.csv;
-    static scenario_t scn;
-    static cspace_t map;
-    tbl_meta_t meta;
-    char err[512];
-    if (tbl_open(tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0], err,
-                 sizeof err) != 0)
-        return cli_error(CMD, "%s", err);
-
+    /* the fixed start set, no random starts */
+    if (evalset_open(&set, CMD, tables, scn_path, 0, 1ul) != 0)
+        return EXIT_BADARG;
+    const scenario_t *scn = &set.scn;
+    const tbl_meta_t *meta = &set.meta;
+    const float *weights = set.w;
+    const eval_start_t *starts = set.starts;
+    const int n = set.n < (int)o.starts ? set.n : (int)o.starts;
     if (o.learn) {
         static scenario_t arm;
-        arm = scn;
+        char err[512];
+        arm = *scn;
         if (o.adapt && scn_load(&arm, o.adapt, err, sizeof err) != 0)
             return cli_error(CMD, "%s", err);
-        const pil_learn_t l = {CMD,         tables, &meta, weights, &arm, (int)o.learn, 100, 1ul,
+        const pil_learn_t l = {CMD,         tables, meta, weights, &arm, (int)o.learn, 100, 1ul,
                                elf,         qemu,   o.machine};
         return pil_learn(&l);
     }
 
     /* The descriptor, as the exporter writes it into the header. */
     static ctab_t ct;
-    const int i16 = o.format == 1;
-    const uint32_t size = meta.layout.size;
-    ctab_build(&ct, &meta.layout, weights, meta.dt, i16 ? CTRL_FMT_I16 : CTRL_FMT_F32, CTAB_MU);
+    const uint32_t size = meta->layout.size;
+    ctab_build(&ct, &meta->layout, weights, meta->dt, o.format == 1 ? CTRL_FMT_I16 : CTRL_FMT_F32,
+               CTAB_MU);
     const ctrl_tables_t *tab = &ct.tab;
     static pil_ctx_t ctx;
     ctrl_limits_t lim;
@@ -216,38 +201,36 @@ int cmd_pil(int argc, char **argv)
         return cli_error(CMD, "%s: ctrl_init refused the tables: %s", tables,
                          ctrl_status_name(rc));
 
-    cspace_build(&map, &scn);
-    const int n = eval_starts(&scn, &map, 0, 1ul, starts, (int)o.starts);
-    ctx.max_steps = scn.max_steps;
-    ctx.rec = calloc((size_t)n * (size_t)scn.max_steps * 3u, sizeof *ctx.rec);
+    ctx.max_steps = scn->max_steps;
+    ctx.rec = calloc((size_t)n * (size_t)scn->max_steps * 3u, sizeof *ctx.rec);
     if (!ctx.rec)
         return cli_fail(CMD, 1, "out of memory");
 
     /* Host reference; for float tables also the trainer's greedy evaluation. */
     int greedy_same = 0;
     long faults = 0;
-    eval_greedy_t g = {&meta.layout, weights};
+    eval_greedy_t g = {&meta->layout, weights};
     for (int i = 0; i < n; i++) {
         ctrl_reset(&ctx.ctrl);
         ctx.start = i;
         ctx.step = 0;
-        eval_run(&scn, &starts[i], host_policy, &ctx, NULL, NULL, &host_res[i]);
+        eval_run(scn, &starts[i], host_policy, &ctx, NULL, NULL, &host_res[i]);
         faults += (long)ctx.ctrl.faults;
         eval_result_t gr;
-        eval_run(&scn, &starts[i], eval_greedy, &g, NULL, NULL, &gr);
+        eval_run(scn, &starts[i], eval_greedy, &g, NULL, NULL, &gr);
         greedy_same += gr.outcome == host_res[i].outcome && gr.steps == host_res[i].steps;
     }
-    counts_t hc;
-    count(host_res, n, &hc);
+    eval_tally_t hc;
+    eval_tally(starts, host_res, n, 0, &hc);
     if (csv) {
-        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * 2u * (i16 ? 2u : 4u)),
+        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * 2u * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
                format, hc.success, hc.collision, hc.timeout, n);
         free(ctx.rec);
         return 0;
     }
     printf("pil %s: %s, %u cells%s: host controller over %d starts: success %d, collision %d, "
            "timeout %d; faulted steps %ld; same outcome and steps as `rlarm eval` at %d/%d\n",
-           format, tables, (unsigned)size, meta.layout.hashed ? " (hashed)" : "", n, hc.success,
+           format, tables, (unsigned)size, meta->layout.hashed ? " (hashed)" : "", n, hc.success,
            hc.collision, hc.timeout, faults, greedy_same, n);
     if (!elf) {
         free(ctx.rec);
@@ -271,11 +254,11 @@ int cmd_pil(int argc, char **argv)
         cli_error(CMD, "%s: unexpected banner '%s': %s", elf, line, pil_strerror(brc));
         bad = 1;
     } else if (pil_file_crc(tables, &crc) != 0 || bn.crc != crc ||
-               bn.layout_id != pil_layout_id(&meta.layout) || bn.format != tab->format ||
+               bn.layout_id != pil_layout_id(&meta->layout) || bn.format != tab->format ||
                bn.size != size) {
         cli_error(CMD, "%s was built from other tables or format (banner '%s'; %s: crc %08x "
                   "layout %08x format %u)",
-                  elf, line, tables, (unsigned)crc, (unsigned)pil_layout_id(&meta.layout),
+                  elf, line, tables, (unsigned)crc, (unsigned)pil_layout_id(&meta->layout),
                   (unsigned)tab->format);
         bad = 1;
     }
@@ -291,7 +274,7 @@ int cmd_pil(int argc, char **argv)
         }
         ctx.start = i;
         ctx.step = 0;
-        if (eval_run(&scn, &starts[i], pil_policy, &ctx, NULL, NULL, &r) != 0) {
+        if (eval_run(scn, &starts[i], pil_policy, &ctx, NULL, NULL, &r) != 0) {
             bad = 1;
             break;
         }

@@ -263,3 +263,9 @@ unsigned long scn_hash(const scenario_t *s)
         n = cap - 1; /* cannot happen: 2 KB holds 46 lines of at most 36 characters */
     return (unsigned long)ctrl_crc32(0, buf, n); /* the one CRC-32, ctrl_crc32 */
 }
+
+int scn_open(scenario_t *s, const char *path, char *err, size_t errlen)
+{
+    scn_default(s);
+    return path ? scn_load(s, path, err, errlen) : 0;
+}

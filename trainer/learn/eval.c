@@ -69,6 +69,27 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
     return n;
 }
 
+void eval_tally(const eval_start_t *st, const eval_result_t *res, int n, int only_reachable,
+                eval_tally_t *t)
+{
+    memset(t, 0, sizeof *t);
+    for (int i = 0; i < n; i++) {
+        if (only_reachable && st[i].label != CS_REACHABLE)
+            continue;
+        t->n++;
+        if (res[i].outcome == RL_EV_SUCCESS) {
+            t->success++;
+            t->steps += res[i].steps;
+            t->speed += res[i].arrival_speed;
+            t->change += res[i].torque_change;
+        } else if (res[i].outcome == RL_EV_NONE) {
+            t->timeout++;
+        } else {
+            t->collision++;
+        }
+    }
+}
+
 const char *eval_outcome_name(rl_event_kind_t k)
 {
     switch (k) {

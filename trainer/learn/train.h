@@ -12,6 +12,9 @@
 #include "rlarm_learner.h"
 #include "rlarm_prng.h"
 
+#define TRAIN_CYCLE_TRIALS 5000u /* trials per cycle (Section 8.2), the default of train */
+#define TRAIN_MAX_CYCLES 100000  /* the most cycles a run may have */
+
 /* A named CMAC layout and learning constants (Section 8.1: case1, case2). */
 typedef struct {
     char name[16];           /* "case1", "case2" */
@@ -78,7 +81,7 @@ typedef int (*trainer_learn_fn)(void *ctx, const float *x, float r, int end, flo
 int trainer_episode(const scenario_t *s, trainer_step_fn step_fn, const arm_state_t *start,
                     trainer_learn_fn learn, void *ctx, train_stats_t *st, rl_event_kind_t *end);
 
-/* n trials (one cycle is 5,000). */
+/* n trials (one cycle is TRAIN_CYCLE_TRIALS). */
 void trainer_cycle(trainer_t *t, uint32_t n, train_stats_t *st);
 
 /* The float CMAC input of a joint state: (th1, th1dot, th2, th2dot). */
