@@ -67,7 +67,7 @@ MAIN_O    := $(call obj,$(BUILD)/host,trainer/app/main.c)
 trainer_warn = $(if $(filter trainer/sim/%,$(1)),$(CORE_WARN),$(WARN))
 TEST_O    := $(call obj,$(BUILD)/host,$(TEST_SRC) tests/run_tests.c)
 
-.PHONY: all train check check-unit check-layers check-3link check-pin bench bench-host clean deps-build deps-check
+.PHONY: all train check check-unit check-layers check-3link check-pin bench bench-host bench-lean clean deps-build deps-check
 all: $(BUILD)/rlarm
 
 deps-build:
@@ -122,6 +122,21 @@ CHECK_EXTRA += check-layers
 BENCH_EXTRA :=
 bench-host: $(BUILD)/rlarm
 	./$(BUILD)/rlarm bench
+
+# LEAN=path/to/lean_loop.c: the yardstick of issue 9, built with our flags and run
+# alternately with `rlarm train` (tools/bench_lean.py: pairs, medians, the ratio).
+LEAN ?=
+LEAN_PAIRS ?= 5
+ifneq ($(LEAN),)
+BENCH_EXTRA += bench-lean
+endif
+$(BUILD)/lean_loop: $(LEAN) Makefile
+	@[ -n "$(LEAN)" ] || { echo "bench-lean: give the yardstick: LEAN=path/to/lean_loop.c" >&2; exit 1; }
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(FPFLAGS) $(LEAN) -o $@ -lm
+bench-lean: $(BUILD)/rlarm $(BUILD)/lean_loop
+	$(PYTHON) tools/bench_lean.py --rlarm ./$(BUILD)/rlarm --lean ./$(BUILD)/lean_loop \
+	    --pairs $(LEAN_PAIRS)
 
 clean:
 	rm -rf $(BUILD)
