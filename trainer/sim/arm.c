@@ -2,11 +2,13 @@
  * arm.c - dynamics, RK4, kinematics and the per-step event checks of the
  * two-link arm (see arm.h and PAPER-NOTES for the frame and both models).
  *
- * arm_step is the training hot path (tens of millions of calls): every RK4
- * derivative evaluation takes sin/cos of theta1 and theta2 once (trig_sincos: the
- * same bits on every machine) and gets sin(theta1 - theta2) by the addition formula;
- * the trig of a substep's end state is shared by its collision check and by the
- * first stage of the next substep.
+ * arm_step is the training hot path (tens of millions of calls): sin/cos of theta1
+ * and theta2 are taken once per control step, at its start (trig_sincos: the same
+ * bits on every machine); every later configuration of the step (RK4's stages, the
+ * substeps' ends, the interpolated checks) gets its trig from there by the addition
+ * formula with the small angle step's sine and cosine (trig_shift), and
+ * sin(theta1 - theta2) comes by the addition formula too. The trig of a substep's
+ * end state is shared by its collision check and by the next substep's first stage.
  */
 #include "sim/arm.h"
 
@@ -32,6 +34,30 @@ static void trig_of(const double th[2], arm_trig_t *t)
 {
     trig_sincos(th[0], &t->s1, &t->c1);
     trig_sincos(th[1], &t->s2, &t->c2);
+}
+
+/* The trig of th + d from t, the trig of th, by the addition formula: the sine and
+ * cosine of the small step d come from the kernel alone, with no argument
+ * reduction (a step of at most pi/4, which RK4's stages and the interpolated
+ * checks stay far below at any speed the arm reaches); a larger step, or NaN,
+ * takes the full trig_of of th + d. out may be t. */
+static void trig_shift(const arm_trig_t *t, const double th[2], const double d[2],
+                       arm_trig_t *out)
+{
+    static const double pio4 = 7.85398163397448309616e-01;
+    if (!(fabs(d[0]) <= pio4 && fabs(d[1]) <= pio4)) {
+        const double x[2] = {th[0] + d[0], th[1] + d[1]};
+        trig_of(x, out);
+        return;
+    }
+    double sd1, cd1, sd2, cd2;
+    trig_kernel(d[0], 0.0, &sd1, &cd1);
+    trig_kernel(d[1], 0.0, &sd2, &cd2);
+    const arm_trig_t a = *t;
+    out->s1 = a.s1 * cd1 + a.c1 * sd1;
+    out->c1 = a.c1 * cd1 - a.s1 * sd1;
+    out->s2 = a.s2 * cd2 + a.c2 * sd2;
+    out->c2 = a.c2 * cd2 - a.s2 * sd2;
 }
 
 /* sin(theta1 - theta2) by the addition formula: no third sin call. */
@@ -99,41 +125,41 @@ double arm_energy(arm_model_t model, const arm_state_t *s)
     return M11 * a * a + 2.0 * M12 * c2 * a * b + M22 * b * b + v;
 }
 
-/* One RK4 step from *st, whose trig is *t0; leaves the end state's trig in *t1. */
+/* One RK4 step from *st, whose trig is *t0; leaves the end state's trig in *t1.
+ * The stages' and the end's trig are t0 shifted by their angle steps (trig_shift). */
 static void rk4_trig(arm_model_t model, arm_state_t *st, const double tau[2], double h,
                      const arm_trig_t *t0, arm_trig_t *t1)
 {
-    double k1[2], k2[2], k3[2], k4[2], th[2], thd[2];
+    double k1[2], k2[2], k3[2], k4[2], d[2], v2[2], v3[2], v4[2];
     double hh = 0.5 * h;
     arm_trig_t t;
 
     accel_trig(model, t0, st->thd, tau, k1);
     for (int j = 0; j < 2; j++) {
-        th[j] = st->th[j] + hh * st->thd[j];
-        thd[j] = st->thd[j] + hh * k1[j];
+        d[j] = hh * st->thd[j];
+        v2[j] = st->thd[j] + hh * k1[j];
     }
-    double v2[2] = {thd[0], thd[1]};
-    trig_of(th, &t);
+    trig_shift(t0, st->th, d, &t);
     accel_trig(model, &t, v2, tau, k2);
     for (int j = 0; j < 2; j++) {
-        th[j] = st->th[j] + hh * v2[j];
-        thd[j] = st->thd[j] + hh * k2[j];
+        d[j] = hh * v2[j];
+        v3[j] = st->thd[j] + hh * k2[j];
     }
-    double v3[2] = {thd[0], thd[1]};
-    trig_of(th, &t);
+    trig_shift(t0, st->th, d, &t);
     accel_trig(model, &t, v3, tau, k3);
     for (int j = 0; j < 2; j++) {
-        th[j] = st->th[j] + h * v3[j];
-        thd[j] = st->thd[j] + h * k3[j];
+        d[j] = h * v3[j];
+        v4[j] = st->thd[j] + h * k3[j];
     }
-    double v4[2] = {thd[0], thd[1]};
-    trig_of(th, &t);
+    trig_shift(t0, st->th, d, &t);
     accel_trig(model, &t, v4, tau, k4);
+    const double th0[2] = {st->th[0], st->th[1]};
     for (int j = 0; j < 2; j++) {
         st->th[j] += h / 6.0 * (st->thd[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]);
         st->thd[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        d[j] = st->th[j] - th0[j]; /* the step as stored (exact: the two are close) */
     }
-    trig_of(st->th, t1);
+    trig_shift(t0, th0, d, t1);
 }
 
 void arm_rk4(arm_model_t model, arm_state_t *s, const double tau[2], double h)
@@ -384,11 +410,13 @@ static int check_substep(const scenario_t *s, const arm_state_t *prev, const arm
     for (int i = 1; i < n; i++) {
         double f = (double)i / (double)n;
         arm_trig_t t;
+        double d[2];
         for (int j = 0; j < 2; j++) {
             x.th[j] = prev->th[j] + f * (cur->th[j] - prev->th[j]);
             x.thd[j] = prev->thd[j] + f * (cur->thd[j] - prev->thd[j]);
+            d[j] = x.th[j] - prev->th[j];
         }
-        trig_of(x.th, &t);
+        trig_shift(tp, prev->th, d, &t);
         rl_event_kind_t k = event_at(s, &x, &t, &joint);
         if (k != RL_EV_NONE) {
             finish(st, &x, &last, k, joint, ev);
