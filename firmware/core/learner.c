@@ -112,25 +112,30 @@ static float clampf(float x, float lo, float hi)
 }
 
 /* Eqs. 6 and 10 for one queued visit with trace factor d = lambda^j. The steps are
- * worked out once per visit: the weights could alias v as far as the compiler knows. */
+ * worked out once per visit: the weights could alias v as far as the compiler knows.
+ * The actor's 2J weights of a cell are contiguous (RLARM_F_MU, RLARM_F_SIGMA) and
+ * get the same add-and-clamp, so they are one loop over lanes with per-lane steps
+ * and bounds, which the compiler can do as one vector operation per cell. */
 static void update_visit(learner_t *l, const learner_visit_t *v, float eps, float d)
 {
     const float inv_k = 1.0f / (float)RLARM_CMAC_K;
     const float dv = l->p.alpha * eps * d * inv_k;
     const float da = l->p.beta * eps * d * inv_k;
-    float dmu[RLARM_JOINTS], dsigma[RLARM_JOINTS];
+    float step[2 * RLARM_JOINTS], lo[2 * RLARM_JOINTS], hi[2 * RLARM_JOINTS];
     for (int j = 0; j < RLARM_JOINTS; j++) {
-        dmu[j] = da * v->e[j];
-        dsigma[j] = da * v->e[RLARM_JOINTS + j];
+        step[j] = da * v->e[j];
+        step[RLARM_JOINTS + j] = da * v->e[RLARM_JOINTS + j];
+        lo[j] = l->mu_lo;
+        hi[j] = l->mu_hi;
+        lo[RLARM_JOINTS + j] = l->sigma_lo;
+        hi[RLARM_JOINTS + j] = l->sigma_hi;
     }
-    const float mu_lo = l->mu_lo, mu_hi = l->mu_hi, s_lo = l->sigma_lo, s_hi = l->sigma_hi;
     for (int k = 0; k < RLARM_CMAC_K; k++) {
         float *cell = l->w + v->tiles[k] * (uint32_t)RLARM_FUNCS;
+        float *actor = cell + RLARM_F_MU(0);
         cell[RLARM_F_V] += dv;
-        for (int j = 0; j < RLARM_JOINTS; j++) {
-            cell[RLARM_F_MU(j)] = clampf(cell[RLARM_F_MU(j)] + dmu[j], mu_lo, mu_hi);
-            cell[RLARM_F_SIGMA(j)] = clampf(cell[RLARM_F_SIGMA(j)] + dsigma[j], s_lo, s_hi);
-        }
+        for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+            actor[i] = clampf(actor[i] + step[i], lo[i], hi[i]);
     }
 }
 
