@@ -235,8 +235,8 @@ static int lb_clip(double p, double q, double *t0, double *t1)
 static int seg_hits_rect(const double a[2], const double b[2], const scn_rect_t *r)
 {
     /* bounding-box rejection first: it settles almost every test */
-    if ((a[0] < r->x0 && b[0] < r->x0) || (a[0] > r->x1 && b[0] > r->x1) ||
-        (a[1] < r->y0 && b[1] < r->y0) || (a[1] > r->y1 && b[1] > r->y1))
+    if (((a[0] < r->x0) & (b[0] < r->x0)) | ((a[0] > r->x1) & (b[0] > r->x1)) |
+        ((a[1] < r->y0) & (b[1] < r->y0)) | ((a[1] > r->y1) & (b[1] > r->y1)))
         return 0;
     double dx = b[0] - a[0], dy = b[1] - a[1];
     double t0 = 0.0, t1 = 1.0;
@@ -244,10 +244,11 @@ static int seg_hits_rect(const double a[2], const double b[2], const scn_rect_t 
            lb_clip(-dy, a[1] - r->y0, &t0, &t1) && lb_clip(dy, r->y1 - a[1], &t0, &t1);
 }
 
-/* Limits first (joint 0, then 1), then obstacles (link 0 against all, then link 1).
- * Written as !(inside) so that a NaN angle counts as a limit. */
-static rl_event_kind_t collides_trig(const scenario_t *s, const double th[2],
-                                     const arm_trig_t *t, int *joint)
+/* Limits first (joint 0, then 1), then obstacles (link 0 against all, then link 1),
+ * for configuration th with that elbow and tip. Written as !(inside) so that a NaN
+ * angle counts as a limit. */
+static rl_event_kind_t collides_at(const scenario_t *s, const double th[2],
+                                   const double elbow[2], const double tip[2], int *joint)
 {
     static const double shoulder[2] = {0.0, 0.0};
     for (int j = 0; j < 2; j++) {
@@ -256,8 +257,6 @@ static rl_event_kind_t collides_trig(const scenario_t *s, const double th[2],
             return RL_EV_LIMIT;
         }
     }
-    double elbow[2], tip[2];
-    fk_trig(t, elbow, tip);
     for (int k = 0; k < s->n_obstacles; k++) {
         if (seg_hits_rect(shoulder, elbow, &s->obs[k])) {
             *joint = 0;
@@ -275,27 +274,25 @@ static rl_event_kind_t collides_trig(const scenario_t *s, const double th[2],
 
 int arm_collides(const scenario_t *s, const double th[2], rl_event_t *ev)
 {
-    arm_trig_t t;
+    double elbow[2], tip[2];
     int joint = 0;
-    trig_of(th, &t);
-    ev->kind = collides_trig(s, th, &t, &joint);
+    arm_fk(th, elbow, tip);
+    ev->kind = collides_at(s, th, elbow, tip, &joint);
     ev->joint = joint;
     return ev->kind != RL_EV_NONE;
 }
 
-static int at_dest_trig(const scenario_t *s, const arm_trig_t *t)
+static int tip_at_dest(const scenario_t *s, const double tip[2])
 {
-    double elbow[2], tip[2];
-    fk_trig(t, elbow, tip);
     double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1];
     return dx * dx + dy * dy < s->tol * s->tol;
 }
 
 int arm_at_dest(const scenario_t *s, const double th[2])
 {
-    arm_trig_t t;
-    trig_of(th, &t);
-    return at_dest_trig(s, &t);
+    double elbow[2], tip[2];
+    arm_fk(th, elbow, tip);
+    return tip_at_dest(s, tip);
 }
 
 int arm_start_ok(const scenario_t *s, const double th[2])
@@ -317,9 +314,11 @@ void arm_saturate(const scenario_t *s, const double tau[2], double out[2])
 static rl_event_kind_t event_at(const scenario_t *s, const arm_state_t *x, const arm_trig_t *t,
                                 int *joint)
 {
-    rl_event_kind_t k = collides_trig(s, x->th, t, joint);
+    double elbow[2], tip[2];
+    fk_trig(t, elbow, tip);
+    rl_event_kind_t k = collides_at(s, x->th, elbow, tip, joint);
     if (k == RL_EV_NONE && fabs(x->thd[0]) + fabs(x->thd[1]) <= s->arrive_speed &&
-        at_dest_trig(s, t))
+        tip_at_dest(s, tip))
         k = RL_EV_SUCCESS;
     return k;
 }
