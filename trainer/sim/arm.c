@@ -211,38 +211,39 @@ int arm_ik(const scenario_t *s, const double p[2], double sol[2][2])
     return inside;
 }
 
-/* Liang-Barsky: the part of the segment with p t <= q, t in [t0, t1]; 0 if empty. */
-static int lb_clip(double p, double q, double *t0, double *t1)
+/* A link as the segment from a along d (to a + d), with |d| and its bounding box. */
+typedef struct {
+    double a[2], d[2], ad[2], lo[2], hi[2];
+} seg_t;
+
+static seg_t seg_of(const double a[2], const double b[2])
 {
-    if (p == 0.0)
-        return q >= 0.0;
-    double r = q / p;
-    if (p < 0.0) {
-        if (r > *t1)
-            return 0;
-        if (r > *t0)
-            *t0 = r;
-    } else {
-        if (r < *t0)
-            return 0;
-        if (r < *t1)
-            *t1 = r;
+    seg_t g;
+    for (int i = 0; i < 2; i++) {
+        g.a[i] = a[i];
+        g.d[i] = b[i] - a[i];
+        g.ad[i] = fabs(g.d[i]);
+        g.lo[i] = a[i] < b[i] ? a[i] : b[i];
+        g.hi[i] = a[i] < b[i] ? b[i] : a[i];
     }
-    return 1;
+    return g;
 }
 
-/* 1 when some point of segment a-b lies inside or on the closed rectangle r. */
-static int seg_hits_rect(const double a[2], const double b[2], const scn_rect_t *r)
+/* 1 when some point of segment g lies inside or on the closed rectangle r. The
+ * separating-axis test, exact for a segment and a rectangle: they meet unless the
+ * bounding boxes are apart (which settles almost every test) or the segment's line
+ * leaves all of r on one side (|cross(d, centre - a)| > r's half extent along the
+ * line's normal). No division, unlike clipping. */
+static int seg_hits_rect(const seg_t *g, const scn_rect_t *r)
 {
-    /* bounding-box rejection first: it settles almost every test */
-    if (((a[0] < r->x0) & (b[0] < r->x0)) | ((a[0] > r->x1) & (b[0] > r->x1)) |
-        ((a[1] < r->y0) & (b[1] < r->y0)) | ((a[1] > r->y1) & (b[1] > r->y1)))
+    if (g->hi[0] < r->x0 || g->lo[0] > r->x1 || g->hi[1] < r->y0 || g->lo[1] > r->y1)
         return 0;
-    double dx = b[0] - a[0], dy = b[1] - a[1];
-    double t0 = 0.0, t1 = 1.0;
-    return lb_clip(-dx, a[0] - r->x0, &t0, &t1) && lb_clip(dx, r->x1 - a[0], &t0, &t1) &&
-           lb_clip(-dy, a[1] - r->y0, &t0, &t1) && lb_clip(dy, r->y1 - a[1], &t0, &t1);
+    const double cx = 0.5 * (r->x0 + r->x1) - g->a[0], cy = 0.5 * (r->y0 + r->y1) - g->a[1];
+    const double hx = 0.5 * (r->x1 - r->x0), hy = 0.5 * (r->y1 - r->y0);
+    return fabs(g->d[0] * cy - g->d[1] * cx) <= hx * g->ad[1] + hy * g->ad[0];
 }
+
+static const double shoulder[2] = {0.0, 0.0};
 
 /* Limits first (joint 0, then 1), then obstacles (link 0 against all, then link 1),
  * for configuration th with that elbow and tip. Written as !(inside) so that a NaN
@@ -250,21 +251,21 @@ static int seg_hits_rect(const double a[2], const double b[2], const scn_rect_t 
 static rl_event_kind_t collides_at(const scenario_t *s, const double th[2],
                                    const double elbow[2], const double tip[2], int *joint)
 {
-    static const double shoulder[2] = {0.0, 0.0};
     for (int j = 0; j < 2; j++) {
         if (!(th[j] > s->th_min[j] && th[j] < s->th_max[j])) {
             *joint = j;
             return RL_EV_LIMIT;
         }
     }
+    const seg_t l1 = seg_of(shoulder, elbow), l2 = seg_of(elbow, tip);
     for (int k = 0; k < s->n_obstacles; k++) {
-        if (seg_hits_rect(shoulder, elbow, &s->obs[k])) {
+        if (seg_hits_rect(&l1, &s->obs[k])) {
             *joint = 0;
             return RL_EV_OBSTACLE;
         }
     }
     for (int k = 0; k < s->n_obstacles; k++) {
-        if (seg_hits_rect(elbow, tip, &s->obs[k])) {
+        if (seg_hits_rect(&l2, &s->obs[k])) {
             *joint = 1;
             return RL_EV_OBSTACLE;
         }
@@ -375,7 +376,6 @@ static scn_rect_t grown(const scn_rect_t *r, double g)
 static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_trig_t *tp,
                        double b1, double b2)
 {
-    static const double shoulder[2] = {0.0, 0.0};
     double elbow[2], tip[2];
     for (int j = 0; j < 2; j++)
         if (!(cur->th[j] > s->th_min[j] && cur->th[j] < s->th_max[j]))
@@ -384,9 +384,10 @@ static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_tr
     double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1], reach = s->tol + b2;
     if (dx * dx + dy * dy <= reach * reach)
         return 0;
+    const seg_t l1 = seg_of(shoulder, elbow), l2 = seg_of(elbow, tip);
     for (int k = 0; k < s->n_obstacles; k++) {
         scn_rect_t g1 = grown(&s->obs[k], b1), g2 = grown(&s->obs[k], b2);
-        if (seg_hits_rect(shoulder, elbow, &g1) || seg_hits_rect(elbow, tip, &g2))
+        if (seg_hits_rect(&l1, &g1) || seg_hits_rect(&l2, &g2))
             return 0;
     }
     return 1;
