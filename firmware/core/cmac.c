@@ -72,15 +72,24 @@ void cmac_tiles(const cmac_layout_t *L, const float x[RLARM_INPUTS],
     }
 }
 
+/* The sums are kept in locals, not in out: out could alias w as far as the compiler
+ * knows, so summing into it would take every partial sum through memory. V apart and
+ * the 2J actor weights as one loop over lanes (as learner_update): one vector add
+ * per cell. RLARM_FUNCS = 1 + 2J, V first (rlarm_config.h). */
 void cmac_read(const float *w, const uint32_t tiles[RLARM_CMAC_K], float out[RLARM_FUNCS])
 {
-    for (int f = 0; f < RLARM_FUNCS; f++)
-        out[f] = 0.0f;
+    float v = 0.0f, actor[2 * RLARM_JOINTS];
+    for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+        actor[i] = 0.0f;
     for (int k = 0; k < RLARM_CMAC_K; k++) {
         const float *cell = w + (uint32_t)tiles[k] * (uint32_t)RLARM_FUNCS;
-        for (int f = 0; f < RLARM_FUNCS; f++)
-            out[f] += cell[f];
+        v += cell[RLARM_F_V];
+        for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+            actor[i] += cell[RLARM_F_MU(0) + i];
     }
+    out[RLARM_F_V] = v;
+    for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+        out[RLARM_F_MU(0) + i] = actor[i];
 }
 
 void cmac_add(float *w, const uint32_t tiles[RLARM_CMAC_K], uint32_t f, float delta)
