@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "sim/arm.h"
+#include "sim/trig.h"
 
 /* ---- dynamics ---------------------------------------------------------------- */
 
@@ -391,6 +392,36 @@ START_TEST(test_nan_is_a_limit)
 }
 END_TEST
 
+/* ---- trig ------------------------------------------------------------------------- */
+
+/* |got - want| in units of want's last place. */
+static double ulps(double got, double want)
+{
+    const double a = fabs(want);
+    return fabs(got - want) / (nextafter(a, INFINITY) - a);
+}
+
+/* trig_sincos within 2 ulp of libm's sin and cos over the arm's angles and beyond
+ * (libm's own error is below 1 ulp), and its kernel alone on [-pi/4, pi/4]. */
+START_TEST(test_trig_accuracy)
+{
+    double worst = 0.0;
+    for (int i = -80000; i <= 80000; i++) {
+        const double x = i * 1e-4 + 3e-9;
+        double s, c;
+        trig_sincos(x, &s, &c);
+        worst = fmax(worst, fmax(ulps(s, sin(x)), ulps(c, cos(x))));
+    }
+    for (int i = -7850; i <= 7850; i++) {
+        const double y = i * 1e-4;
+        double s, c;
+        trig_kernel(y, &s, &c);
+        worst = fmax(worst, fmax(ulps(s, sin(y)), ulps(c, cos(y))));
+    }
+    ck_assert_double_le(worst, 2.0);
+}
+END_TEST
+
 Suite *arm_suite(void);
 
 Suite *arm_suite(void)
@@ -403,6 +434,7 @@ Suite *arm_suite(void)
     tcase_add_test(dyn, test_energy_conserved);
     tcase_add_test(dyn, test_models_differ);
     tcase_add_loop_test(dyn, test_rk4_order, 0, 2);
+    tcase_add_test(dyn, test_trig_accuracy);
     suite_add_tcase(su, dyn);
     TCase *kin = tcase_create("kinematics");
     tcase_add_test(kin, test_fk_frame);

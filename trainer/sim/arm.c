@@ -41,8 +41,8 @@ static void trig_of(const double th[2], arm_trig_t *t)
  * reduction (a step of at most pi/4, which RK4's stages and the interpolated
  * checks stay far below at any speed the arm reaches); a larger step, or NaN,
  * takes the full trig_of of th + d. out may be t. */
-static void trig_shift(const arm_trig_t *t, const double th[2], const double d[2],
-                       arm_trig_t *out)
+static inline void trig_shift(const arm_trig_t *t, const double th[2], const double d[2],
+                              arm_trig_t *out)
 {
     static const double pio4 = 7.85398163397448309616e-01;
     if (!(fabs(d[0]) <= pio4 && fabs(d[1]) <= pio4)) {
@@ -51,8 +51,8 @@ static void trig_shift(const arm_trig_t *t, const double th[2], const double d[2
         return;
     }
     double sd1, cd1, sd2, cd2;
-    trig_kernel(d[0], 0.0, &sd1, &cd1);
-    trig_kernel(d[1], 0.0, &sd2, &cd2);
+    trig_kernel(d[0], &sd1, &cd1);
+    trig_kernel(d[1], &sd2, &cd2);
     const arm_trig_t a = *t;
     out->s1 = a.s1 * cd1 + a.c1 * sd1;
     out->c1 = a.c1 * cd1 - a.s1 * sd1;
@@ -69,8 +69,8 @@ static double sin12(const arm_trig_t *t)
 /* Eqs. 16-17 with the gravity terms' sign fixed (PAPER-NOTES): 2 M thdd = (A, B),
  * M = [m11, m12 c2; m12 c2, m22]. One division: eq. 17's denominator is eq. 16's
  * negated. */
-static void accel_paper(const arm_trig_t *t, const double thd[2], const double tau[2],
-                        double acc[2])
+static inline void accel_paper(const arm_trig_t *t, const double thd[2],
+                               const double tau[2], double acc[2])
 {
     double s12 = sin12(t);
     double mc = M12 * t->c2;
@@ -82,8 +82,8 @@ static void accel_paper(const arm_trig_t *t, const double thd[2], const double t
 }
 
 /* The rigid arm of PAPER-NOTES: D thdd + h(th, thd) + g(th) = tau, solved by Cramer. */
-static void accel_rigid(const arm_trig_t *t, const double thd[2], const double tau[2],
-                        double acc[2])
+static inline void accel_rigid(const arm_trig_t *t, const double thd[2],
+                               const double tau[2], double acc[2])
 {
     double s12 = sin12(t);
     double mc = M12 * t->c2;
@@ -99,8 +99,8 @@ static void accel_rigid(const arm_trig_t *t, const double thd[2], const double t
     acc[1] = (d11 * r2 - d12 * r1) * inv;
 }
 
-static void accel_trig(arm_model_t model, const arm_trig_t *t, const double thd[2],
-                       const double tau[2], double acc[2])
+static inline void accel_trig(arm_model_t model, const arm_trig_t *t, const double thd[2],
+                              const double tau[2], double acc[2])
 {
     if (model == ARM_MODEL_RIGID)
         accel_rigid(t, thd, tau, acc);
@@ -216,7 +216,7 @@ typedef struct {
     double a[2], d[2], ad[2], lo[2], hi[2];
 } seg_t;
 
-static seg_t seg_of(const double a[2], const double b[2])
+static inline seg_t seg_of(const double a[2], const double b[2])
 {
     seg_t g;
     for (int i = 0; i < 2; i++) {
@@ -234,7 +234,7 @@ static seg_t seg_of(const double a[2], const double b[2])
  * bounding boxes are apart (which settles almost every test) or the segment's line
  * leaves all of r on one side (|cross(d, centre - a)| > r's half extent along the
  * line's normal). No division, unlike clipping. */
-static int seg_hits_rect(const seg_t *g, const scn_rect_t *r)
+static inline int seg_hits_rect(const seg_t *g, const scn_rect_t *r)
 {
     if (g->hi[0] < r->x0 || g->lo[0] > r->x1 || g->hi[1] < r->y0 || g->lo[1] > r->y1)
         return 0;
