@@ -50,14 +50,16 @@ static inline void trig_shift(const arm_trig_t *t, const double th[2], const dou
         trig_of(x, out);
         return;
     }
-    double sd1, cd1, sd2, cd2;
-    trig_kernel(d[0], &sd1, &cd1);
-    trig_kernel(d[1], &sd2, &cd2);
+    /* the two joints as one loop: the same operations on both, which the compiler
+     * can pair in vector lanes */
+    double sd[2], cd[2];
+    for (int j = 0; j < 2; j++)
+        trig_kernel(d[j], &sd[j], &cd[j]);
     const arm_trig_t a = *t;
-    out->s1 = a.s1 * cd1 + a.c1 * sd1;
-    out->c1 = a.c1 * cd1 - a.s1 * sd1;
-    out->s2 = a.s2 * cd2 + a.c2 * sd2;
-    out->c2 = a.c2 * cd2 - a.s2 * sd2;
+    out->s1 = a.s1 * cd[0] + a.c1 * sd[0];
+    out->c1 = a.c1 * cd[0] - a.s1 * sd[0];
+    out->s2 = a.s2 * cd[1] + a.c2 * sd[1];
+    out->c2 = a.c2 * cd[1] - a.s2 * sd[1];
 }
 
 /* sin(theta1 - theta2) by the addition formula: no third sin call. */
