@@ -369,9 +369,9 @@ static scn_rect_t grown(const scn_rect_t *r, double g)
 }
 
 /* 1 when no configuration after prev (trig tp) up to cur can hold an event, so the
- * interpolated checks would all pass and can be skipped: a point that moves at
- * most b can only enter an obstacle if it starts inside the obstacle grown by b,
- * and the tip can only come within tol of D if it starts within tol + b. Joint
+ * interpolated checks and the one at cur would all pass and can be skipped: a point
+ * that moves at most b can only enter an obstacle if it starts inside the obstacle
+ * grown by b, and the tip can only come within tol of D if it starts within tol + b. Joint
  * limits: the joint box is convex, so cur inside it keeps every interpolated
  * configuration inside. (A limit at cur must still be interpolated: the last
  * free configuration before it is then just before cur.) */
@@ -405,8 +405,9 @@ static int check_substep(const scenario_t *s, const arm_state_t *prev, const arm
     double b1, b2;
     motion_bounds(prev, cur, &b1, &b2);
     int n = n_checks(s, b2);
+    /* a clear sweep also clears cur: no check is left */
     if (n > 1 && sweep_clear(s, cur, tp, b1, b2))
-        n = 1;
+        return 0;
     arm_state_t last = *prev, x;
     int joint = 0;
     for (int i = 1; i < n; i++) {
