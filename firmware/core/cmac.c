@@ -57,18 +57,37 @@ static uint32_t fine_cell(const cmac_layout_t *L, int i, float x)
 void cmac_tiles(const cmac_layout_t *L, const float x[RLARM_INPUTS],
                 uint32_t tiles[RLARM_CMAC_K])
 {
+    const uint32_t K = (uint32_t)RLARM_CMAC_K;
     uint32_t fine[RLARM_INPUTS];
     for (int i = 0; i < RLARM_INPUTS; i++)
         fine[i] = fine_cell(L, i, x[i]);
-    for (uint32_t k = 0; k < RLARM_CMAC_K; k++) {
-        uint32_t elem[RLARM_INPUTS];
-        uint32_t cell = 0;
+    if (!L->hashed) {
+        /* fine = K b + r (r < K) gives element (fine + k) / K = b + [k >= K - r] of
+         * tiling k < K, and b <= q - 1 (fine <= K q - 1): the clamp to q - 1 only
+         * stops the step at b = q - 1. So tiling 0's cell plus, per input, its
+         * stride from tiling K - r on: the cells of rlarm_cmac.h's definition. */
+        uint32_t cell = 0, from[RLARM_INPUTS], step[RLARM_INPUTS];
         for (int i = 0; i < RLARM_INPUTS; i++) {
-            uint32_t e = (fine[i] + k) / (uint32_t)RLARM_CMAC_K;
-            elem[i] = e < L->q[i] ? e : L->q[i] - 1u;
-            cell += elem[i] * L->stride[i];
+            const uint32_t b = fine[i] / K;
+            cell += b * L->stride[i];
+            from[i] = K - fine[i] % K;
+            step[i] = b + 1u < L->q[i] ? L->stride[i] : 0u;
         }
-        tiles[k] = L->hashed ? (cmac_hash(k, elem) & (L->size - 1u)) : k * L->cells + cell;
+        for (uint32_t k = 0; k < K; k++) {
+            uint32_t c = k * L->cells + cell;
+            for (int i = 0; i < RLARM_INPUTS; i++)
+                c += k >= from[i] ? step[i] : 0u;
+            tiles[k] = c;
+        }
+        return;
+    }
+    for (uint32_t k = 0; k < K; k++) {
+        uint32_t elem[RLARM_INPUTS];
+        for (int i = 0; i < RLARM_INPUTS; i++) {
+            uint32_t e = (fine[i] + k) / K;
+            elem[i] = e < L->q[i] ? e : L->q[i] - 1u;
+        }
+        tiles[k] = cmac_hash(k, elem) & (L->size - 1u);
     }
 }
 
