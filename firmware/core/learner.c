@@ -111,31 +111,31 @@ static float clampf(float x, float lo, float hi)
     return a < hi ? a : hi;
 }
 
+/* Per-lane bounds of a cell's 2J actor weights: mu's, then sigma's. */
+typedef struct {
+    float lo[2 * RLARM_JOINTS], hi[2 * RLARM_JOINTS];
+} actor_bounds_t;
+
 /* Eqs. 6 and 10 for one queued visit with trace factor d = lambda^j. The steps are
  * worked out once per visit: the weights could alias v as far as the compiler knows.
  * The actor's 2J weights of a cell are contiguous (RLARM_F_MU, RLARM_F_SIGMA) and
  * get the same add-and-clamp, so they are one loop over lanes with per-lane steps
  * and bounds, which the compiler can do as one vector operation per cell. */
-static void update_visit(learner_t *l, const learner_visit_t *v, float eps, float d)
+static void update_visit(learner_t *l, const learner_visit_t *v, const actor_bounds_t *b,
+                         float eps, float d)
 {
     const float inv_k = 1.0f / (float)RLARM_CMAC_K;
     const float dv = l->p.alpha * eps * d * inv_k;
     const float da = l->p.beta * eps * d * inv_k;
-    float step[2 * RLARM_JOINTS], lo[2 * RLARM_JOINTS], hi[2 * RLARM_JOINTS];
-    for (int j = 0; j < RLARM_JOINTS; j++) {
-        step[j] = da * v->e[j];
-        step[RLARM_JOINTS + j] = da * v->e[RLARM_JOINTS + j];
-        lo[j] = l->mu_lo;
-        hi[j] = l->mu_hi;
-        lo[RLARM_JOINTS + j] = l->sigma_lo;
-        hi[RLARM_JOINTS + j] = l->sigma_hi;
-    }
+    float step[2 * RLARM_JOINTS];
+    for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+        step[i] = da * v->e[i];
     for (int k = 0; k < RLARM_CMAC_K; k++) {
         float *cell = l->w + v->tiles[k] * (uint32_t)RLARM_FUNCS;
         float *actor = cell + RLARM_F_MU(0);
         cell[RLARM_F_V] += dv;
         for (int i = 0; i < 2 * RLARM_JOINTS; i++)
-            actor[i] = clampf(actor[i] + step[i], lo[i], hi[i]);
+            actor[i] = clampf(actor[i] + step[i], b->lo[i], b->hi[i]);
     }
 }
 
@@ -151,10 +151,17 @@ void learner_update(learner_t *l, const uint32_t tiles[RLARM_CMAC_K],
         v->e[i] = e[i];
     if (l->count < n)
         l->count++;
+    actor_bounds_t b;
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        b.lo[j] = l->mu_lo;
+        b.hi[j] = l->mu_hi;
+        b.lo[RLARM_JOINTS + j] = l->sigma_lo;
+        b.hi[RLARM_JOINTS + j] = l->sigma_hi;
+    }
     /* newest first: slot head, head - 1, ... wrapping (no division on this hot path) */
     uint32_t slot = l->head;
     for (uint32_t j = 0; j < l->count; j++) {
-        update_visit(l, &l->queue[slot], eps, l->decay[j]);
+        update_visit(l, &l->queue[slot], &b, eps, l->decay[j]);
         slot = slot ? slot - 1u : n - 1u;
     }
 }
