@@ -159,7 +159,7 @@ static void rk4_trig(arm_model_t model, arm_state_t *st, const double tau[2], do
     for (int j = 0; j < 2; j++) {
         st->th[j] += h / 6.0 * (st->thd[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]);
         st->thd[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        d[j] = st->th[j] - th0[j]; /* the step as stored (exact: the two are close) */
+        d[j] = st->th[j] - th0[j]; /* the step as stored, so t1 is the trig of st->th */
     }
     trig_shift(t0, th0, d, t1);
 }
@@ -371,9 +371,9 @@ static scn_rect_t grown(const scn_rect_t *r, double g)
 /* 1 when no configuration after prev (trig tp) up to cur can hold an event, so the
  * interpolated checks and the one at cur would all pass and can be skipped: a point
  * that moves at most b can only enter an obstacle if it starts inside the obstacle
- * grown by b, and the tip can only come within tol of D if it starts within tol + b. Joint
- * limits: the joint box is convex, so cur inside it keeps every interpolated
- * configuration inside. (A limit at cur must still be interpolated: the last
+ * grown by b, and the tip can only come within tol of D if it starts within
+ * tol + b. Joint limits: the joint box is convex, so cur inside it keeps every
+ * interpolated configuration inside. (A limit at cur must still be interpolated: the last
  * free configuration before it is then just before cur.) */
 static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_trig_t *tp,
                        double b1, double b2)
