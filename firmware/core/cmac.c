@@ -57,30 +57,58 @@ static uint32_t fine_cell(const cmac_layout_t *L, int i, float x)
 void cmac_tiles(const cmac_layout_t *L, const float x[RLARM_INPUTS],
                 uint32_t tiles[RLARM_CMAC_K])
 {
+    const uint32_t K = (uint32_t)RLARM_CMAC_K;
     uint32_t fine[RLARM_INPUTS];
     for (int i = 0; i < RLARM_INPUTS; i++)
         fine[i] = fine_cell(L, i, x[i]);
-    for (uint32_t k = 0; k < RLARM_CMAC_K; k++) {
-        uint32_t elem[RLARM_INPUTS];
-        uint32_t cell = 0;
+    if (!L->hashed) {
+        /* fine = K b + r (r < K) gives element (fine + k) / K = b + [k >= K - r] of
+         * tiling k < K, and b <= q - 1 (fine <= K q - 1): the clamp to q - 1 only
+         * stops the step at b = q - 1. So tiling 0's cell plus, per input, its
+         * stride from tiling K - r on: the cells of rlarm_cmac.h's definition. */
+        uint32_t cell = 0, from[RLARM_INPUTS], step[RLARM_INPUTS];
         for (int i = 0; i < RLARM_INPUTS; i++) {
-            uint32_t e = (fine[i] + k) / (uint32_t)RLARM_CMAC_K;
-            elem[i] = e < L->q[i] ? e : L->q[i] - 1u;
-            cell += elem[i] * L->stride[i];
+            const uint32_t b = fine[i] / K;
+            cell += b * L->stride[i];
+            from[i] = K - fine[i] % K;
+            step[i] = b + 1u < L->q[i] ? L->stride[i] : 0u;
         }
-        tiles[k] = L->hashed ? (cmac_hash(k, elem) & (L->size - 1u)) : k * L->cells + cell;
+        for (uint32_t k = 0; k < K; k++) {
+            uint32_t c = k * L->cells + cell;
+            for (int i = 0; i < RLARM_INPUTS; i++)
+                c += k >= from[i] ? step[i] : 0u;
+            tiles[k] = c;
+        }
+        return;
+    }
+    for (uint32_t k = 0; k < K; k++) {
+        uint32_t elem[RLARM_INPUTS];
+        for (int i = 0; i < RLARM_INPUTS; i++) {
+            uint32_t e = (fine[i] + k) / K;
+            elem[i] = e < L->q[i] ? e : L->q[i] - 1u;
+        }
+        tiles[k] = cmac_hash(k, elem) & (L->size - 1u);
     }
 }
 
+/* The sums are kept in locals, not in out: out could alias w as far as the compiler
+ * knows, so summing into it would take every partial sum through memory. V apart and
+ * the 2J actor weights as one loop over lanes (as learner_update): one vector add
+ * per cell. RLARM_FUNCS = 1 + 2J, V first (rlarm_config.h). */
 void cmac_read(const float *w, const uint32_t tiles[RLARM_CMAC_K], float out[RLARM_FUNCS])
 {
-    for (int f = 0; f < RLARM_FUNCS; f++)
-        out[f] = 0.0f;
+    float v = 0.0f, actor[2 * RLARM_JOINTS];
+    for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+        actor[i] = 0.0f;
     for (int k = 0; k < RLARM_CMAC_K; k++) {
         const float *cell = w + (uint32_t)tiles[k] * (uint32_t)RLARM_FUNCS;
-        for (int f = 0; f < RLARM_FUNCS; f++)
-            out[f] += cell[f];
+        v += cell[RLARM_F_V];
+        for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+            actor[i] += cell[RLARM_F_MU(0) + i];
     }
+    out[RLARM_F_V] = v;
+    for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+        out[RLARM_F_MU(0) + i] = actor[i];
 }
 
 void cmac_add(float *w, const uint32_t tiles[RLARM_CMAC_K], uint32_t f, float delta)

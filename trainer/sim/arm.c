@@ -2,11 +2,13 @@
  * arm.c - dynamics, RK4, kinematics and the per-step event checks of the
  * two-link arm (see arm.h and PAPER-NOTES for the frame and both models).
  *
- * arm_step is the training hot path (tens of millions of calls): every RK4
- * derivative evaluation takes sin/cos of theta1 and theta2 once (trig_sincos: the
- * same bits on every machine) and gets sin(theta1 - theta2) by the addition formula;
- * the trig of a substep's end state is shared by its collision check and by the
- * first stage of the next substep.
+ * arm_step is the training hot path (tens of millions of calls): sin/cos of theta1
+ * and theta2 are taken once per control step, at its start (trig_sincos: the same
+ * bits on every machine); every later configuration of the step (RK4's stages, the
+ * substeps' ends, the interpolated checks) gets its trig from there by the addition
+ * formula with the small angle step's sine and cosine (trig_shift), and
+ * sin(theta1 - theta2) comes by the addition formula too. The trig of a substep's
+ * end state is shared by its collision check and by the next substep's first stage.
  */
 #include "sim/arm.h"
 
@@ -34,6 +36,32 @@ static void trig_of(const double th[2], arm_trig_t *t)
     trig_sincos(th[1], &t->s2, &t->c2);
 }
 
+/* The trig of th + d from t, the trig of th, by the addition formula: the sine and
+ * cosine of the small step d come from the kernel alone, with no argument
+ * reduction (a step of at most pi/4, which RK4's stages and the interpolated
+ * checks stay far below at any speed the arm reaches); a larger step, or NaN,
+ * takes the full trig_of of th + d. out may be t. */
+static inline void trig_shift(const arm_trig_t *t, const double th[2], const double d[2],
+                              arm_trig_t *out)
+{
+    static const double pio4 = 7.85398163397448309616e-01;
+    if (!(fabs(d[0]) <= pio4 && fabs(d[1]) <= pio4)) {
+        const double x[2] = {th[0] + d[0], th[1] + d[1]};
+        trig_of(x, out);
+        return;
+    }
+    /* the two joints as one loop: the same operations on both, which the compiler
+     * can pair in vector lanes */
+    double sd[2], cd[2];
+    for (int j = 0; j < 2; j++)
+        trig_kernel(d[j], &sd[j], &cd[j]);
+    const arm_trig_t a = *t;
+    out->s1 = a.s1 * cd[0] + a.c1 * sd[0];
+    out->c1 = a.c1 * cd[0] - a.s1 * sd[0];
+    out->s2 = a.s2 * cd[1] + a.c2 * sd[1];
+    out->c2 = a.c2 * cd[1] - a.s2 * sd[1];
+}
+
 /* sin(theta1 - theta2) by the addition formula: no third sin call. */
 static double sin12(const arm_trig_t *t)
 {
@@ -43,8 +71,8 @@ static double sin12(const arm_trig_t *t)
 /* Eqs. 16-17 with the gravity terms' sign fixed (PAPER-NOTES): 2 M thdd = (A, B),
  * M = [m11, m12 c2; m12 c2, m22]. One division: eq. 17's denominator is eq. 16's
  * negated. */
-static void accel_paper(const arm_trig_t *t, const double thd[2], const double tau[2],
-                        double acc[2])
+static inline void accel_paper(const arm_trig_t *t, const double thd[2],
+                               const double tau[2], double acc[2])
 {
     double s12 = sin12(t);
     double mc = M12 * t->c2;
@@ -56,8 +84,8 @@ static void accel_paper(const arm_trig_t *t, const double thd[2], const double t
 }
 
 /* The rigid arm of PAPER-NOTES: D thdd + h(th, thd) + g(th) = tau, solved by Cramer. */
-static void accel_rigid(const arm_trig_t *t, const double thd[2], const double tau[2],
-                        double acc[2])
+static inline void accel_rigid(const arm_trig_t *t, const double thd[2],
+                               const double tau[2], double acc[2])
 {
     double s12 = sin12(t);
     double mc = M12 * t->c2;
@@ -73,8 +101,8 @@ static void accel_rigid(const arm_trig_t *t, const double thd[2], const double t
     acc[1] = (d11 * r2 - d12 * r1) * inv;
 }
 
-static void accel_trig(arm_model_t model, const arm_trig_t *t, const double thd[2],
-                       const double tau[2], double acc[2])
+static inline void accel_trig(arm_model_t model, const arm_trig_t *t, const double thd[2],
+                              const double tau[2], double acc[2])
 {
     if (model == ARM_MODEL_RIGID)
         accel_rigid(t, thd, tau, acc);
@@ -99,41 +127,41 @@ double arm_energy(arm_model_t model, const arm_state_t *s)
     return M11 * a * a + 2.0 * M12 * c2 * a * b + M22 * b * b + v;
 }
 
-/* One RK4 step from *st, whose trig is *t0; leaves the end state's trig in *t1. */
+/* One RK4 step from *st, whose trig is *t0; leaves the end state's trig in *t1.
+ * The stages' and the end's trig are t0 shifted by their angle steps (trig_shift). */
 static void rk4_trig(arm_model_t model, arm_state_t *st, const double tau[2], double h,
                      const arm_trig_t *t0, arm_trig_t *t1)
 {
-    double k1[2], k2[2], k3[2], k4[2], th[2], thd[2];
+    double k1[2], k2[2], k3[2], k4[2], d[2], v2[2], v3[2], v4[2];
     double hh = 0.5 * h;
     arm_trig_t t;
 
     accel_trig(model, t0, st->thd, tau, k1);
     for (int j = 0; j < 2; j++) {
-        th[j] = st->th[j] + hh * st->thd[j];
-        thd[j] = st->thd[j] + hh * k1[j];
+        d[j] = hh * st->thd[j];
+        v2[j] = st->thd[j] + hh * k1[j];
     }
-    double v2[2] = {thd[0], thd[1]};
-    trig_of(th, &t);
+    trig_shift(t0, st->th, d, &t);
     accel_trig(model, &t, v2, tau, k2);
     for (int j = 0; j < 2; j++) {
-        th[j] = st->th[j] + hh * v2[j];
-        thd[j] = st->thd[j] + hh * k2[j];
+        d[j] = hh * v2[j];
+        v3[j] = st->thd[j] + hh * k2[j];
     }
-    double v3[2] = {thd[0], thd[1]};
-    trig_of(th, &t);
+    trig_shift(t0, st->th, d, &t);
     accel_trig(model, &t, v3, tau, k3);
     for (int j = 0; j < 2; j++) {
-        th[j] = st->th[j] + h * v3[j];
-        thd[j] = st->thd[j] + h * k3[j];
+        d[j] = h * v3[j];
+        v4[j] = st->thd[j] + h * k3[j];
     }
-    double v4[2] = {thd[0], thd[1]};
-    trig_of(th, &t);
+    trig_shift(t0, st->th, d, &t);
     accel_trig(model, &t, v4, tau, k4);
+    const double th0[2] = {st->th[0], st->th[1]};
     for (int j = 0; j < 2; j++) {
         st->th[j] += h / 6.0 * (st->thd[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]);
         st->thd[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        d[j] = st->th[j] - th0[j]; /* the step as stored, so t1 is the trig of st->th */
     }
-    trig_of(st->th, t1);
+    trig_shift(t0, th0, d, t1);
 }
 
 void arm_rk4(arm_model_t model, arm_state_t *s, const double tau[2], double h)
@@ -185,61 +213,61 @@ int arm_ik(const scenario_t *s, const double p[2], double sol[2][2])
     return inside;
 }
 
-/* Liang-Barsky: the part of the segment with p t <= q, t in [t0, t1]; 0 if empty. */
-static int lb_clip(double p, double q, double *t0, double *t1)
+/* A link as the segment from a along d (to a + d), with |d| and its bounding box. */
+typedef struct {
+    double a[2], d[2], ad[2], lo[2], hi[2];
+} seg_t;
+
+static inline seg_t seg_of(const double a[2], const double b[2])
 {
-    if (p == 0.0)
-        return q >= 0.0;
-    double r = q / p;
-    if (p < 0.0) {
-        if (r > *t1)
-            return 0;
-        if (r > *t0)
-            *t0 = r;
-    } else {
-        if (r < *t0)
-            return 0;
-        if (r < *t1)
-            *t1 = r;
+    seg_t g;
+    for (int i = 0; i < 2; i++) {
+        g.a[i] = a[i];
+        g.d[i] = b[i] - a[i];
+        g.ad[i] = fabs(g.d[i]);
+        g.lo[i] = a[i] < b[i] ? a[i] : b[i];
+        g.hi[i] = a[i] < b[i] ? b[i] : a[i];
     }
-    return 1;
+    return g;
 }
 
-/* 1 when some point of segment a-b lies inside or on the closed rectangle r. */
-static int seg_hits_rect(const double a[2], const double b[2], const scn_rect_t *r)
+/* 1 when some point of segment g lies inside or on the closed rectangle r. The
+ * separating-axis test, exact for a segment and a rectangle: they meet unless the
+ * bounding boxes are apart (which settles almost every test) or the segment's line
+ * leaves all of r on one side (|cross(d, centre - a)| > r's half extent along the
+ * line's normal). No division, unlike clipping. */
+static inline int seg_hits_rect(const seg_t *g, const scn_rect_t *r)
 {
-    /* bounding-box rejection first: it settles almost every test */
-    if ((a[0] < r->x0 && b[0] < r->x0) || (a[0] > r->x1 && b[0] > r->x1) ||
-        (a[1] < r->y0 && b[1] < r->y0) || (a[1] > r->y1 && b[1] > r->y1))
+    if (g->hi[0] < r->x0 || g->lo[0] > r->x1 || g->hi[1] < r->y0 || g->lo[1] > r->y1)
         return 0;
-    double dx = b[0] - a[0], dy = b[1] - a[1];
-    double t0 = 0.0, t1 = 1.0;
-    return lb_clip(-dx, a[0] - r->x0, &t0, &t1) && lb_clip(dx, r->x1 - a[0], &t0, &t1) &&
-           lb_clip(-dy, a[1] - r->y0, &t0, &t1) && lb_clip(dy, r->y1 - a[1], &t0, &t1);
+    const double cx = 0.5 * (r->x0 + r->x1) - g->a[0], cy = 0.5 * (r->y0 + r->y1) - g->a[1];
+    const double hx = 0.5 * (r->x1 - r->x0), hy = 0.5 * (r->y1 - r->y0);
+    return fabs(g->d[0] * cy - g->d[1] * cx) <= hx * g->ad[1] + hy * g->ad[0];
 }
 
-/* Limits first (joint 0, then 1), then obstacles (link 0 against all, then link 1).
- * Written as !(inside) so that a NaN angle counts as a limit. */
-static rl_event_kind_t collides_trig(const scenario_t *s, const double th[2],
-                                     const arm_trig_t *t, int *joint)
+static const double shoulder[2] = {0.0, 0.0};
+
+/* Limits first (joint 0, then 1), then obstacles (link 0 against all, then link 1),
+ * for configuration th with that elbow and tip. Written as !(inside) so that a NaN
+ * angle counts as a limit. */
+static rl_event_kind_t collides_at(const scenario_t *s, const double th[2],
+                                   const double elbow[2], const double tip[2], int *joint)
 {
-    static const double shoulder[2] = {0.0, 0.0};
     for (int j = 0; j < 2; j++) {
         if (!(th[j] > s->th_min[j] && th[j] < s->th_max[j])) {
             *joint = j;
             return RL_EV_LIMIT;
         }
     }
-    double elbow[2], tip[2];
-    fk_trig(t, elbow, tip);
+    const seg_t l1 = seg_of(shoulder, elbow), l2 = seg_of(elbow, tip);
     for (int k = 0; k < s->n_obstacles; k++) {
-        if (seg_hits_rect(shoulder, elbow, &s->obs[k])) {
+        if (seg_hits_rect(&l1, &s->obs[k])) {
             *joint = 0;
             return RL_EV_OBSTACLE;
         }
     }
     for (int k = 0; k < s->n_obstacles; k++) {
-        if (seg_hits_rect(elbow, tip, &s->obs[k])) {
+        if (seg_hits_rect(&l2, &s->obs[k])) {
             *joint = 1;
             return RL_EV_OBSTACLE;
         }
@@ -249,27 +277,25 @@ static rl_event_kind_t collides_trig(const scenario_t *s, const double th[2],
 
 int arm_collides(const scenario_t *s, const double th[2], rl_event_t *ev)
 {
-    arm_trig_t t;
+    double elbow[2], tip[2];
     int joint = 0;
-    trig_of(th, &t);
-    ev->kind = collides_trig(s, th, &t, &joint);
+    arm_fk(th, elbow, tip);
+    ev->kind = collides_at(s, th, elbow, tip, &joint);
     ev->joint = joint;
     return ev->kind != RL_EV_NONE;
 }
 
-static int at_dest_trig(const scenario_t *s, const arm_trig_t *t)
+static int tip_at_dest(const scenario_t *s, const double tip[2])
 {
-    double elbow[2], tip[2];
-    fk_trig(t, elbow, tip);
     double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1];
     return dx * dx + dy * dy < s->tol * s->tol;
 }
 
 int arm_at_dest(const scenario_t *s, const double th[2])
 {
-    arm_trig_t t;
-    trig_of(th, &t);
-    return at_dest_trig(s, &t);
+    double elbow[2], tip[2];
+    arm_fk(th, elbow, tip);
+    return tip_at_dest(s, tip);
 }
 
 int arm_start_ok(const scenario_t *s, const double th[2])
@@ -291,9 +317,11 @@ void arm_saturate(const scenario_t *s, const double tau[2], double out[2])
 static rl_event_kind_t event_at(const scenario_t *s, const arm_state_t *x, const arm_trig_t *t,
                                 int *joint)
 {
-    rl_event_kind_t k = collides_trig(s, x->th, t, joint);
+    double elbow[2], tip[2];
+    fk_trig(t, elbow, tip);
+    rl_event_kind_t k = collides_at(s, x->th, elbow, tip, joint);
     if (k == RL_EV_NONE && fabs(x->thd[0]) + fabs(x->thd[1]) <= s->arrive_speed &&
-        at_dest_trig(s, t))
+        tip_at_dest(s, tip))
         k = RL_EV_SUCCESS;
     return k;
 }
@@ -341,16 +369,15 @@ static scn_rect_t grown(const scn_rect_t *r, double g)
 }
 
 /* 1 when no configuration after prev (trig tp) up to cur can hold an event, so the
- * interpolated checks would all pass and can be skipped: a point that moves at
- * most b can only enter an obstacle if it starts inside the obstacle grown by b,
- * and the tip can only come within tol of D if it starts within tol + b. Joint
- * limits: the joint box is convex, so cur inside it keeps every interpolated
- * configuration inside. (A limit at cur must still be interpolated: the last
+ * interpolated checks and the one at cur would all pass and can be skipped: a point
+ * that moves at most b can only enter an obstacle if it starts inside the obstacle
+ * grown by b, and the tip can only come within tol of D if it starts within
+ * tol + b. Joint limits: the joint box is convex, so cur inside it keeps every
+ * interpolated configuration inside. (A limit at cur must still be interpolated: the last
  * free configuration before it is then just before cur.) */
 static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_trig_t *tp,
                        double b1, double b2)
 {
-    static const double shoulder[2] = {0.0, 0.0};
     double elbow[2], tip[2];
     for (int j = 0; j < 2; j++)
         if (!(cur->th[j] > s->th_min[j] && cur->th[j] < s->th_max[j]))
@@ -359,9 +386,10 @@ static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_tr
     double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1], reach = s->tol + b2;
     if (dx * dx + dy * dy <= reach * reach)
         return 0;
+    const seg_t l1 = seg_of(shoulder, elbow), l2 = seg_of(elbow, tip);
     for (int k = 0; k < s->n_obstacles; k++) {
         scn_rect_t g1 = grown(&s->obs[k], b1), g2 = grown(&s->obs[k], b2);
-        if (seg_hits_rect(shoulder, elbow, &g1) || seg_hits_rect(elbow, tip, &g2))
+        if (seg_hits_rect(&l1, &g1) || seg_hits_rect(&l2, &g2))
             return 0;
     }
     return 1;
@@ -377,18 +405,21 @@ static int check_substep(const scenario_t *s, const arm_state_t *prev, const arm
     double b1, b2;
     motion_bounds(prev, cur, &b1, &b2);
     int n = n_checks(s, b2);
+    /* a clear sweep also clears cur: no check is left */
     if (n > 1 && sweep_clear(s, cur, tp, b1, b2))
-        n = 1;
+        return 0;
     arm_state_t last = *prev, x;
     int joint = 0;
     for (int i = 1; i < n; i++) {
         double f = (double)i / (double)n;
         arm_trig_t t;
+        double d[2];
         for (int j = 0; j < 2; j++) {
             x.th[j] = prev->th[j] + f * (cur->th[j] - prev->th[j]);
             x.thd[j] = prev->thd[j] + f * (cur->thd[j] - prev->thd[j]);
+            d[j] = x.th[j] - prev->th[j];
         }
-        trig_of(x.th, &t);
+        trig_shift(tp, prev->th, d, &t);
         rl_event_kind_t k = event_at(s, &x, &t, &joint);
         if (k != RL_EV_NONE) {
             finish(st, &x, &last, k, joint, ev);
