@@ -46,7 +46,11 @@ HOST_CFLAGS = $(CFLAGS) $(FPFLAGS) -DRLARM_CTRL_LEARN=1 -D_POSIX_C_SOURCE=200809
 
 CORE_SRC    := $(wildcard firmware/core/*.c)
 CTRL_SRC    := $(wildcard firmware/ctrl/*.c)
-SIM_SRC     := $(wildcard trainer/sim/*.c)
+# The arm: arm.c + arm2.c (two links, fast) in the 2-joint build; arm_n.c (n links
+# through nlink.c) in builds with more joints.
+SIM_N_SRC   := trainer/sim/arm_n.c
+SIM_2_SRC   := trainer/sim/arm.c trainer/sim/arm2.c
+SIM_SRC     := $(filter-out $(SIM_N_SRC),$(wildcard trainer/sim/*.c))
 LEARN_SRC   := $(wildcard trainer/learn/*.c)
 IO_SRC      := $(wildcard trainer/io/*.c)
 APP_SRC     := $(filter-out trainer/app/main.c,$(wildcard trainer/app/*.c))
@@ -98,16 +102,38 @@ $(BUILD)/suites.inc: $(TEST_SRC) Makefile
 $(BUILD)/run_tests: $(TEST_O) $(TRAINER_O) $(CORE_O)
 	$(CC) $(CFLAGS) $^ -o $@ $$(pkg-config --libs check) -lm
 
+# ---- the three-link trainer: the same sources with RLARM_JOINTS=3 ---------------
+# build/rlarm3 trains, evaluates and exports the three-link arm (preset case2-3link);
+# its hashed tables need a larger capacity than the 2-joint build's.
+J3_DEFS   := -DRLARM_JOINTS=3 -DRLARM_CMAC_CAPACITY=262144u
+J3_SRC    := $(CORE_SRC) $(CTRL_SRC) $(filter-out $(SIM_2_SRC),$(wildcard trainer/sim/*.c)) \
+             $(SIM_N_SRC) $(LEARN_SRC) $(IO_SRC) $(APP_SRC)
+J3_O      := $(call obj,$(BUILD)/host3,$(J3_SRC))
+J3_MAIN_O := $(call obj,$(BUILD)/host3,trainer/app/main.c)
+
+$(BUILD)/host3/firmware/%.o: firmware/%.c Makefile | deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(CORE_WARN) $(HOST_CFLAGS) $(J3_DEFS) $(FW_INC) -c $< -o $@
+
+$(BUILD)/host3/trainer/%.o: trainer/%.c Makefile | deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(call trainer_warn,$<) $(HOST_CFLAGS) $(J3_DEFS) $(INC) -c $< -o $@
+
+$(BUILD)/rlarm3: $(J3_MAIN_O) $(J3_O)
+	$(CC) $(CFLAGS) $^ -o $@ -lm
+
 # ---- train: the quick start's main job --------------------------------------
 # Replaces the run in $(OUT); runs/last points at the latest one. SCENARIO=FILE trains
 # (and evaluates) another scenario, e.g. tools/scenarios/soft-arrival.txt.
 TRAIN_FLAGS ?=
 SCENARIO ?=
 SCN_FLAG = $(if $(SCENARIO),--scenario $(SCENARIO))
-train: $(BUILD)/rlarm
-	./$(BUILD)/rlarm train --preset $(CASE) --seed $(SEED) --out $(OUT) --force $(SCN_FLAG) $(TRAIN_FLAGS)
+# Presets named *-3link train with build/rlarm3.
+RLARM_BIN = $(BUILD)/$(if $(filter %-3link,$(CASE)),rlarm3,rlarm)
+train: $(RLARM_BIN)
+	./$(RLARM_BIN) train --preset $(CASE) --seed $(SEED) --out $(OUT) --force $(SCN_FLAG) $(TRAIN_FLAGS)
 	@mkdir -p runs && ln -sfn $(abspath $(OUT)) runs/last
-	./$(BUILD)/rlarm eval --tables $(OUT)/tables.bin --out $(OUT) --summary $(SCN_FLAG)
+	./$(RLARM_BIN) eval --tables $(OUT)/tables.bin --out $(OUT) --summary $(SCN_FLAG)
 
 # ---- check: every test ---------------------------------------------------------
 CHECK_EXTRA :=

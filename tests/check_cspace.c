@@ -28,11 +28,10 @@ END_TEST
 START_TEST(test_counts_match_cells)
 {
     int n_free = 0, n_reach = 0;
-    for (int i1 = 0; i1 < CSPACE_N; i1++)
-        for (int i2 = 0; i2 < CSPACE_N; i2++) {
-            n_free += map.cell[i1][i2] != CS_BLOCKED;
-            n_reach += map.cell[i1][i2] == CS_REACHABLE;
-        }
+    for (int c = 0; c < CSPACE_CELLS; c++) {
+        n_free += map.cell[c] != CS_BLOCKED;
+        n_reach += map.cell[c] == CS_REACHABLE;
+    }
     ck_assert_int_eq(n_free, map.n_free);
     ck_assert_int_eq(n_reach, map.n_reachable);
 }
@@ -42,18 +41,18 @@ START_TEST(test_labels)
 {
     double sol[2][2];
     ck_assert_int_eq(arm_ik(&scn, scn.dest, sol), 2);
-    ck_assert_int_eq(cspace_label(&map, sol[0][0], sol[0][1]), CS_REACHABLE);
-    ck_assert_int_eq(cspace_label(&map, sol[1][0], sol[1][1]), CS_REACHABLE);
+    ck_assert_int_eq(cspace_label(&map, sol[0]), CS_REACHABLE);
+    ck_assert_int_eq(cspace_label(&map, sol[1]), CS_REACHABLE);
     /* both links below the shelf A, link 1 near its upper limit: trapped */
     const double below[2] = {5.4, 0.0};
     double elbow[2], tip[2];
     arm_fk(below, elbow, tip);
     ck_assert(elbow[1] < -0.06 && tip[1] < -0.06 && elbow[0] < 0.0 && tip[0] < 0.0);
-    ck_assert_int_eq(cspace_label(&map, below[0], below[1]), CS_TRAPPED);
-    ck_assert_int_eq(cspace_label(&map, 3.14159, 0.0), CS_REACHABLE); /* upright */
-    ck_assert_int_eq(cspace_label(&map, 1.5708, 0.0), CS_BLOCKED);    /* through C */
-    ck_assert_int_eq(cspace_label(&map, 0.5, 0.0), CS_BLOCKED);       /* outside the box */
-    ck_assert_int_eq(cspace_label(&map, 3.0, 2.4), CS_BLOCKED);
+    ck_assert_int_eq(cspace_label(&map, below), CS_TRAPPED);
+    ck_assert_int_eq(cspace_label(&map, (const double[2]){3.14159, 0.0}), CS_REACHABLE); /* upright */
+    ck_assert_int_eq(cspace_label(&map, (const double[2]){1.5708, 0.0}), CS_BLOCKED);    /* through C */
+    ck_assert_int_eq(cspace_label(&map, (const double[2]){0.5, 0.0}), CS_BLOCKED);       /* outside the box */
+    ck_assert_int_eq(cspace_label(&map, (const double[2]){3.0, 2.4}), CS_BLOCKED);
 }
 END_TEST
 

@@ -19,11 +19,13 @@
 
 #define CMD "bench"
 #define REPS 5
+/* the build's arm: case2 for two joints, the three-link preset for build/rlarm3 */
+#define BENCH_PRESET (RLARM_JOINTS == 2 ? "case2" : PRESET_3LINK)
 #define MAX_REC (1u << 22)
 
 typedef struct {
     arm_state_t st; /* state before the step */
-    double tau[2];  /* torques asked for */
+    double tau[RLARM_JOINTS]; /* torques asked for */
 } rec_t;
 
 static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
@@ -31,13 +33,13 @@ static float saved[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
 static rec_t *rec;
 static size_t n_rec;
 
-static void recording_step(const scenario_t *s, arm_state_t *st, const double tau[2],
-                           int free_arm, rl_event_t *ev)
+static void recording_step(const scenario_t *s, arm_state_t *st,
+                           const double tau[RLARM_JOINTS], int free_arm, rl_event_t *ev)
 {
     if (n_rec < MAX_REC) {
         rec[n_rec].st = *st;
-        rec[n_rec].tau[0] = tau[0];
-        rec[n_rec].tau[1] = tau[1];
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            rec[n_rec].tau[j] = tau[j];
         n_rec++;
     }
     arm_step(s, st, tau, free_arm, ev);
@@ -115,7 +117,7 @@ int cmd_bench(int argc, char **argv)
     static preset_t p;
     static trainer_t t, t_saved;
     scn_default(&s);
-    preset_get("case2", &s, 0, &p);
+    preset_get(BENCH_PRESET, &s, 0, &p);
     rec = malloc(sizeof *rec * MAX_REC);
     if (!rec)
         return cli_error(CMD, "out of memory"), 1;
@@ -146,8 +148,8 @@ int cmd_bench(int argc, char **argv)
     free(rec);
     const double mt = median(train_rate, REPS), ms = median(sim_rate, REPS),
                  share = median(sim_share, REPS);
-    printf("case2 training loop, %ld cycles after %ld warm-up cycles (%.1f steps/trial),\n"
-           "median of %d repetitions:\n", cycles, warm,
+    printf("%s training loop, %ld cycles after %ld warm-up cycles (%.1f steps/trial),\n"
+           "median of %d repetitions:\n", BENCH_PRESET, cycles, warm,
            (double)steps / (double)(cycles * 5000), REPS);
     printf("  whole loop (simulation, checks, CMAC, learning): %.2f M steps/s  %.0f ns/step"
            "  (target >= 2.0, aim 3.5)\n", mt * 1e-6, 1e9 / mt);

@@ -19,7 +19,8 @@ int cmd_cspace(int argc, char **argv)
         if (!strcmp(argv[i], "--help")) {
             puts("usage: rlarm cspace [--scenario FILE]\n"
                  "Prints i1,i2,theta1,theta2,label for the 240 x 240 grid over the joint box\n"
-                 "(label 0 blocked, 1 free but trapped, 2 free and reachable).");
+                 "(label 0 blocked, 1 free but trapped, 2 free and reachable). rlarm3: the\n"
+                 "100 x 100 x 100 grid, with i3 and theta3.");
             return 0;
         } else if (strcmp(argv[i], "--scenario") != 0) {
             return cli_error(CMD, "unknown option '%s' (see --help)", argv[i]);
@@ -30,12 +31,20 @@ int cmd_cspace(int argc, char **argv)
         }
     }
     cspace_build(&map, &scn);
-    puts("i1,i2,theta1,theta2,label");
-    for (int a = 0; a < CSPACE_N; a++)
-        for (int b = 0; b < CSPACE_N; b++)
-            printf("%d,%d,%.6f,%.6f,%d\n", a, b,
-                   map.th_min[0] + (map.th_max[0] - map.th_min[0]) * (a + 0.5) / CSPACE_N,
-                   map.th_min[1] + (map.th_max[1] - map.th_min[1]) * (b + 0.5) / CSPACE_N,
-                   map.cell[a][b]);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        printf("i%d,", j + 1);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        printf("theta%d,", j + 1);
+    puts("label");
+    for (int c = 0; c < CSPACE_CELLS; c++) {
+        int i[RLARM_JOINTS];
+        for (int j = RLARM_JOINTS - 1, r = c; j >= 0; j--, r /= CSPACE_N)
+            i[j] = r % CSPACE_N;
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            printf("%d,", i[j]);
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            printf("%.6f,", map.th_min[j] + (map.th_max[j] - map.th_min[j]) * (i[j] + 0.5) / CSPACE_N);
+        printf("%d\n", map.cell[c]);
+    }
     return 0;
 }

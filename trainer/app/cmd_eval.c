@@ -241,7 +241,8 @@ int cmd_eval(int argc, char **argv)
                 return cli_error(CMD, "%s: cannot write: %s", path, strerror(errno)), 1;
             fputs(csv_trace_header, tf);
         }
-        eval_run(&scn, &starts[i], eval_greedy, &g, tf ? csv_trace_row : NULL, tf, &results[i]);
+        csv_trace_t tc = {tf, &scn};
+        eval_run(&scn, &starts[i], eval_greedy, &g, tf ? csv_trace_row : NULL, &tc, &results[i]);
         if (tf && fclose(tf) != 0)
             return cli_error(CMD, "trace: write failed"), 1;
     }

@@ -34,7 +34,7 @@ static void usage(void)
          "the host. With --firmware, also runs ELF under qemu-system-arm -M mps2-an386 in\n"
          "closed loop and requires the same outcome, steps and torque bits at every start.\n"
          "--csv prints one row: size_cells,flash_bytes,format,successes,collisions,timeouts,starts\n"
-         "(flash_bytes: the mu1 and mu2 tables).");
+         "(flash_bytes: the mu tables, one per joint).");
 }
 
 static float weights[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
@@ -44,7 +44,7 @@ static eval_result_t host_res[EVAL_MAX_STARTS];
 /* The host policy: ctrl_step, every torque's bits recorded (or compared). */
 typedef struct {
     ctrl_instance_t ctrl;  /* the host controller */
-    uint32_t *rec;         /* 3 words per step: tau0, tau1 bits, flags */
+    uint32_t *rec;         /* PIL_WORDS words per step: the torques' bits, flags */
     int max_steps;         /* room per start */
     int start;             /* current start */
     int step;              /* current step */
@@ -53,32 +53,33 @@ typedef struct {
     long steps_checked;    /* steps compared */
 } pil_ctx_t;
 
-static int host_policy(void *vctx, const arm_state_t *s, double tau[2], double *v)
+static int host_policy(void *vctx, const arm_state_t *s, double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
     float x[RLARM_INPUTS], t[RLARM_JOINTS];
     trainer_input(s, x);
     const uint32_t flags = ctrl_step(&c->ctrl, x, t);
     if (c->step < c->max_steps) {
-        uint32_t *r = c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) * 3u;
-        r[0] = pil_f2u(t[0]);
-        r[1] = pil_f2u(t[1]);
-        r[2] = flags;
+        uint32_t *r = c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) *
+                                   (size_t)PIL_WORDS;
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            r[j] = pil_f2u(t[j]);
+        r[RLARM_JOINTS] = flags;
     }
     c->step++;
-    tau[0] = t[0];
-    tau[1] = t[1];
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        tau[j] = t[j];
     if (v)
         *v = 0.0;
     return 0;
 }
 
-static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v)
+static int pil_policy(void *vctx, const arm_state_t *s, double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
     float x[RLARM_INPUTS];
     char line[128];
-    uint32_t tf[3];
+    uint32_t tf[PIL_WORDS];
     trainer_input(s, x);
     const int rc = pil_link_step(&c->link, x, tf, line, sizeof line);
     if (rc == -1)
@@ -87,21 +88,25 @@ static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v
         return cli_error(CMD, "firmware said '%s' at start %d step %d", line, c->start, c->step), 3;
     if (c->step < c->max_steps) {
         const uint32_t *r =
-            c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) * 3u;
+            c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) *
+                         (size_t)PIL_WORDS;
         c->steps_checked++;
-        if (r[0] != tf[0] || r[1] != tf[1] || r[2] != tf[2]) {
-            if (c->mismatches < 5)
-                fprintf(stderr,
-                        "rlarm pil: start %d step %d: host %08x %08x flags %x, firmware %08x "
-                        "%08x flags %x\n",
-                        c->start, c->step, (unsigned)r[0], (unsigned)r[1], (unsigned)r[2],
-                        (unsigned)tf[0], (unsigned)tf[1], (unsigned)tf[2]);
+        if (memcmp(r, tf, sizeof tf) != 0) {
+            if (c->mismatches < 5) {
+                fprintf(stderr, "rlarm pil: start %d step %d: host", c->start, c->step);
+                for (int k = 0; k < PIL_WORDS; k++)
+                    fprintf(stderr, " %08x", (unsigned)r[k]);
+                fprintf(stderr, ", firmware");
+                for (int k = 0; k < PIL_WORDS; k++)
+                    fprintf(stderr, " %08x", (unsigned)tf[k]);
+                fprintf(stderr, " (torques, then flags)\n");
+            }
             c->mismatches++;
         }
     }
     c->step++;
-    tau[0] = pil_u2f(tf[0]);
-    tau[1] = pil_u2f(tf[1]);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        tau[j] = pil_u2f(tf[j]);
     if (v)
         *v = 0.0;
     return 0;
@@ -178,7 +183,7 @@ int cmd_pil(int argc, char **argv)
     cspace_build(&map, &scn);
     const int n = eval_starts(&scn, &map, 0, 1ul, starts, EVAL_MAX_STARTS);
     ctx.max_steps = scn.max_steps;
-    ctx.rec = calloc((size_t)n * (size_t)scn.max_steps * 3u, sizeof *ctx.rec);
+    ctx.rec = calloc((size_t)n * (size_t)scn.max_steps * (size_t)PIL_WORDS, sizeof *ctx.rec);
     if (!ctx.rec)
         return cli_error(CMD, "out of memory"), 1;
 
@@ -199,7 +204,7 @@ int cmd_pil(int argc, char **argv)
     counts_t hc;
     count(host_res, n, &hc);
     if (csv) {
-        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * 2u * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
+        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * (unsigned)RLARM_JOINTS * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
                format, hc.success, hc.collision, hc.timeout, n);
         free(ctx.rec);
         return 0;

@@ -34,13 +34,15 @@ static const char sim_usage[] =
     "saturation (the given torques are applied as they are).\n"
     "  --model     dynamics: paper (eqs. 16-17, gravity sign fixed; default) or rigid\n"
     "  --torque    constant torques for every step\n"
-    "  --torques   FILE with one 'tau1,tau2' line per control step (at least N lines)\n";
+    "  --torques   FILE with one 'tau1,tau2' line per control step (at least N lines)\n"
+    "rlarm3 (three links, rigid): --state and the torques take three joints, and the\n"
+    "columns go on to theta3,theta3dot.\n";
 
 /* Options as parsed. */
 typedef struct {
     scenario_t scn;     /* model, dt, substep; the rest unused by the free arm */
     arm_state_t start;  /* initial state */
-    double torque[2];   /* --torque */
+    double torque[RLARM_JOINTS]; /* --torque */
     const char *file;   /* --torques, or NULL */
     int have_torque;    /* --torque given */
     int have_state;     /* --state given */
@@ -60,16 +62,16 @@ static int parse_model(const char *v, arm_model_t *m)
 
 static int parse_state(const char *v, arm_state_t *st)
 {
-    double x[4];
-    if (cli_doubles(SIM_CMD, "--state", v, 4, -SIM_MAX_RATE, SIM_MAX_RATE, x) != 0)
+    double x[2 * RLARM_JOINTS];
+    if (cli_doubles(SIM_CMD, "--state", v, 2 * RLARM_JOINTS, -SIM_MAX_RATE, SIM_MAX_RATE, x) != 0)
         return -1;
-    if (fabs(x[0]) > SIM_MAX_ANGLE || fabs(x[2]) > SIM_MAX_ANGLE)
-        return cli_error(SIM_CMD, "--state: angles must be in [%g, %g] rad", -SIM_MAX_ANGLE,
-                         SIM_MAX_ANGLE);
-    st->th[0] = x[0];
-    st->thd[0] = x[1];
-    st->th[1] = x[2];
-    st->thd[1] = x[3];
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        if (fabs(x[2 * j]) > SIM_MAX_ANGLE)
+            return cli_error(SIM_CMD, "--state: angles must be in [%g, %g] rad", -SIM_MAX_ANGLE,
+                             SIM_MAX_ANGLE);
+        st->th[j] = x[2 * j];
+        st->thd[j] = x[2 * j + 1];
+    }
     return 0;
 }
 
@@ -88,7 +90,7 @@ static int parse_option(sim_opts_t *o, int argc, char **argv, int *i)
     }
     if (strcmp(name, "--torque") == 0) {
         o->have_torque = 1;
-        return cli_doubles(SIM_CMD, "--torque", v, 2, -SIM_MAX_TORQUE, SIM_MAX_TORQUE,
+        return cli_doubles(SIM_CMD, "--torque", v, RLARM_JOINTS, -SIM_MAX_TORQUE, SIM_MAX_TORQUE,
                            o->torque);
     }
     if (strcmp(name, "--torques") == 0) {
@@ -127,6 +129,8 @@ static int parse_args(sim_opts_t *o, int argc, char **argv)
     memset(o, 0, sizeof *o);
     scn_default(&o->scn);
     o->scn.torque_max = HUGE_VAL; /* no saturation: see the header comment */
+    for (int j = 0; j < o->scn.links.n; j++)
+        o->scn.links.tau_max[j] = HUGE_VAL;
     o->steps = -1;
     for (int i = 1; i < argc; i++) {
         if (strncmp(argv[i], "--", 2) != 0)
@@ -138,16 +142,16 @@ static int parse_args(sim_opts_t *o, int argc, char **argv)
 }
 
 /* One "tau1,tau2" line (a trailing newline or CR allowed). */
-static int parse_torque_line(char *line, double tau[2])
+static int parse_torque_line(char *line, double tau[RLARM_JOINTS])
 {
     size_t n = strlen(line);
     while (n > 0 && (line[n - 1] == '\n' || line[n - 1] == '\r'))
         line[--n] = '\0';
-    for (int k = 0; k < 2; k++) {
+    for (int k = 0; k < RLARM_JOINTS; k++) {
         char *end;
         tau[k] = strtod(line, &end);
         if (end == line || !isfinite(tau[k]) || fabs(tau[k]) > SIM_MAX_TORQUE ||
-            *end != (k == 0 ? ',' : '\0'))
+            *end != (k + 1 < RLARM_JOINTS ? ',' : '\0'))
             return -1;
         line = end + 1;
     }
@@ -169,7 +173,7 @@ static int read_torques(const char *path, long n, double *tau)
             return cli_error(SIM_CMD, "--torques: %s:%ld: missing line: the file has %ld lines, "
                                       "--steps needs %ld", path, k + 1, k, n);
         }
-        if (parse_torque_line(buf, tau + 2 * k) != 0) {
+        if (parse_torque_line(buf, tau + RLARM_JOINTS * k) != 0) {
             fclose(fp);
             return cli_error(SIM_CMD, "--torques: %s:%ld: not 'tau1,tau2' with each in [%g, %g] Nm",
                              path, k + 1, -SIM_MAX_TORQUE, SIM_MAX_TORQUE);
@@ -179,12 +183,14 @@ static int read_torques(const char *path, long n, double *tau)
     return 0;
 }
 
-static void print_row(long step, double t, const arm_state_t *st)
+static void print_row(const scenario_t *s, long step, double t, const arm_state_t *st)
 {
-    double elbow[2], tip[2];
-    arm_fk(st->th, elbow, tip);
-    printf("%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", step, t, st->th[0], st->thd[0],
-           st->th[1], st->thd[1], tip[0], tip[1]);
+    double p[RLARM_JOINTS + 1][2];
+    arm_points(s, st->th, p);
+    printf("%ld,%.17g", step, t);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        printf(",%.17g,%.17g", st->th[j], st->thd[j]);
+    printf(",%.17g,%.17g\n", p[RLARM_JOINTS][0], p[RLARM_JOINTS][1]);
 }
 
 /* Integrates and prints; tau is 2 doubles per step, or NULL for the constant torque. */
@@ -192,11 +198,14 @@ static int run(const sim_opts_t *o, const double *tau)
 {
     arm_state_t st = o->start;
     rl_event_t ev;
-    printf("step,t,theta1,theta1dot,theta2,theta2dot,tip_x,tip_y\n");
-    print_row(0, 0.0, &st);
+    printf("step,t");
+    for (int j = 1; j <= RLARM_JOINTS; j++)
+        printf(",theta%d,theta%ddot", j, j);
+    printf(",tip_x,tip_y\n");
+    print_row(&o->scn, 0, 0.0, &st);
     for (long k = 0; k < o->steps; k++) {
-        arm_step(&o->scn, &st, tau != NULL ? tau + 2 * k : o->torque, 1, &ev);
-        print_row(k + 1, (double)(k + 1) * o->scn.dt, &st);
+        arm_step(&o->scn, &st, tau != NULL ? tau + RLARM_JOINTS * k : o->torque, 1, &ev);
+        print_row(&o->scn, k + 1, (double)(k + 1) * o->scn.dt, &st);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
         fprintf(stderr, "rlarm %s: write error on stdout\n", SIM_CMD);
@@ -218,7 +227,7 @@ int cmd_simulate(int argc, char **argv)
         return EXIT_BADARG;
     if (o.file == NULL)
         return run(&o, NULL);
-    double *tau = malloc(o.steps > 0 ? (size_t)o.steps * 2 * sizeof *tau : sizeof *tau);
+    double *tau = malloc(o.steps > 0 ? (size_t)o.steps * RLARM_JOINTS * sizeof *tau : sizeof *tau);
     if (tau == NULL) {
         fprintf(stderr, "rlarm %s: out of memory for %ld torques\n", SIM_CMD, o.steps);
         return 1;

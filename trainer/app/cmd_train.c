@@ -51,12 +51,15 @@ static void usage(void)
          "DIR/log.csv as it goes, DIR/checkpoint.bin every few cycles and DIR/tables.bin\n"
          "at the end. Defaults: case2, seed 1, 200 cycles of 5000 trials, DIR\n"
          "runs/<preset>-s<seed>. --literal drops the mu and sigma bounds (the paper as\n"
-         "printed; it diverges). An existing run is only replaced with --force.");
+         "printed; it diverges). An existing run is only replaced with --force.\n"
+         "build/rlarm3 (three links): --preset case2-3link (its default), 262144 cells\n"
+         "hashed unless --size says otherwise.");
 }
 
 static int parse(int argc, char **argv, train_opts_t *o)
 {
-    *o = (train_opts_t){"case2", 1, 200, 5000, 5, 0, NULL, NULL, NULL, -1, -1, 0, 0, 0};
+    *o = (train_opts_t){RLARM_JOINTS == 2 ? "case2" : PRESET_3LINK, 1, 200, 5000, 5, 0, NULL,
+                        NULL, NULL, -1, -1, 0, 0, 0};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = NULL;
         if (!strcmp(a, "--help")) {
@@ -71,8 +74,11 @@ static int parse(int argc, char **argv, train_opts_t *o)
         } else if (!(v = cli_value(CMD, argc, argv, &i))) {
             return -1;
         } else if (!strcmp(a, "--preset")) {
-            if (strcmp(v, "case1") != 0 && strcmp(v, "case2") != 0)
-                return cli_error(CMD, "--preset: '%s' is not one of case1, case2", v), -1;
+            if (RLARM_JOINTS == 2 ? strcmp(v, "case1") != 0 && strcmp(v, "case2") != 0
+                                  : strcmp(v, PRESET_3LINK) != 0)
+                return cli_error(CMD, "--preset: '%s' is not one of %s", v,
+                                 RLARM_JOINTS == 2 ? "case1, case2 (case2-3link: build/rlarm3)"
+                                                   : PRESET_3LINK), -1;
             o->preset = v;
         } else if (!strcmp(a, "--seed")) {
             if (cli_long(CMD, "--seed", v, 0, 2147483647L, &o->seed))

@@ -58,10 +58,15 @@ int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t 
         snprintf(err, errlen, "%s: cannot write: %s", path, strerror(errno));
         return -1;
     }
-    fputs("start,theta1,theta2,label,outcome,steps,arrival_speed,torque_change\n", f);
+    fputs("start,", f);
+    for (int j = 1; j <= RLARM_JOINTS; j++)
+        fprintf(f, "theta%d,", j);
+    fputs("label,outcome,steps,arrival_speed,torque_change\n", f);
     for (int i = 0; i < n; i++) {
-        fprintf(f, "%s,%.6f,%.6f,%s,%s,%d,", st[i].name, st[i].th[0], st[i].th[1],
-                st[i].label == CS_REACHABLE ? "reachable" : "trapped",
+        fprintf(f, "%s,", st[i].name);
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            fprintf(f, "%.6f,", st[i].th[j]);
+        fprintf(f, "%s,%s,%d,", st[i].label == CS_REACHABLE ? "reachable" : "trapped",
                 eval_outcome_name(res[i].outcome), res[i].steps);
         if (res[i].outcome == RL_EV_SUCCESS)
             fprintf(f, "%.4f", res[i].arrival_speed);
@@ -74,15 +79,29 @@ int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t 
     return 0;
 }
 
+#if RLARM_JOINTS == 2
 const char csv_trace_header[] =
     "step,t,theta1,theta1dot,theta2,theta2dot,tau1,tau2,V,elbow_x,elbow_y,tip_x,tip_y,event\n";
+#else
+const char csv_trace_header[] =
+    "step,t,theta1,theta1dot,theta2,theta2dot,theta3,theta3dot,tau1,tau2,tau3,V,elbow_x,"
+    "elbow_y,wrist_x,wrist_y,tip_x,tip_y,event\n";
+#endif
 
-void csv_trace_row(void *file, int step, double t, const arm_state_t *s, const double tau[2],
-                   double v, const char *event)
+void csv_trace_row(void *ctx, int step, double t, const arm_state_t *s,
+                   const double tau[RLARM_JOINTS], double v, const char *event)
 {
-    double elbow[2], tip[2];
-    arm_fk(s->th, elbow, tip);
-    fprintf(file, "%d,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f,%.6f,%.6f,%s\n", step, t,
-            s->th[0], s->thd[0], s->th[1], s->thd[1], tau[0], tau[1], v, elbow[0], elbow[1],
-            tip[0], tip[1], event);
+    const csv_trace_t *c = ctx;
+    FILE *file = c->file;
+    double p[RLARM_JOINTS + 1][2];
+    arm_points(c->scn, s->th, p);
+    fprintf(file, "%d,%.6f", step, t);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        fprintf(file, ",%.9g,%.9g", s->th[j], s->thd[j]);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        fprintf(file, ",%.9g", tau[j]);
+    fprintf(file, ",%.9g", v);
+    for (int j = 1; j <= RLARM_JOINTS; j++)
+        fprintf(file, ",%.6f,%.6f", p[j][0], p[j][1]);
+    fprintf(file, ",%s\n", event);
 }

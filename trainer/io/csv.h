@@ -33,8 +33,15 @@ int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t 
 /* The header line of a trace file, newline included. */
 extern const char csv_trace_header[];
 
-/* An eval_trace_fn: one trace row into the FILE * ctx. */
-void csv_trace_row(void *file, int step, double t, const arm_state_t *s, const double tau[2],
-                   double v, const char *event);
+/* Where csv_trace_row writes: the file, and the scenario whose arm gives the
+ * joint positions. */
+typedef struct {
+    FILE *file;            /* the trace file */
+    const scenario_t *scn; /* the task (its arm) */
+} csv_trace_t;
+
+/* An eval_trace_fn: one trace row; ctx is a csv_trace_t. */
+void csv_trace_row(void *ctx, int step, double t, const arm_state_t *s,
+                   const double tau[RLARM_JOINTS], double v, const char *event);
 
 #endif /* RLARM_CSV_H */

@@ -90,8 +90,8 @@ static int parse_hex_fields(const char *line, const char *prefix, const char *co
         if (*p != ' ')
             return -1;
         p++;
-        const size_t lk = strlen(keys[k]);
-        if (strncmp(p, keys[k], lk) != 0)
+        const size_t lk = keys ? strlen(keys[k]) : 0u; /* NULL keys: bare numbers */
+        if (keys && strncmp(p, keys[k], lk) != 0)
             return -1;
         p += lk;
         char *end;
@@ -159,16 +159,17 @@ int pil_link_reset(pil_link_t *l)
     return 0;
 }
 
-int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], char *line,
-                  size_t cap)
+int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[PIL_WORDS],
+                  char *line, size_t cap)
 {
-    static const char *const bare[3] = {"", "", ""};
-    char out[128];
-    snprintf(out, sizeof out, "S %08x %08x %08x %08x\n", (unsigned)pil_f2u(x[0]),
-             (unsigned)pil_f2u(x[1]), (unsigned)pil_f2u(x[2]), (unsigned)pil_f2u(x[3]));
+    char out[16 + 9 * RLARM_INPUTS];
+    int n = snprintf(out, sizeof out, "S");
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        n += snprintf(out + n, sizeof out - (size_t)n, " %08x", (unsigned)pil_f2u(x[i]));
+    snprintf(out + n, sizeof out - (size_t)n, "\n");
     if (fw_send(l, out) != 0 || fw_line(l, line, cap) != 0)
         return -1;
-    return parse_hex_fields(line, "T", bare, 3, tf) != 0 ? -2 : 0;
+    return parse_hex_fields(line, "T", NULL, PIL_WORDS, tf) != 0 ? -2 : 0;
 }
 
 int pil_link_stop(pil_link_t *l)

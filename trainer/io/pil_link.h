@@ -18,6 +18,8 @@
 #include "rlarm_cmac.h"
 
 #define PIL_TIMEOUT_MS 20000 /* longest wait for one line from the firmware */
+/* words of a "T" answer: the torques' bits, then the flags (three joints: 4) */
+#define PIL_WORDS (RLARM_JOINTS + 1)
 
 typedef struct {
     pid_t pid;          /* qemu */
@@ -42,11 +44,12 @@ int pil_link_banner(pil_link_t *l, pil_banner_t *b, char *line, size_t cap);
 /* "R" -> "OK". 0, or -1. */
 int pil_link_reset(pil_link_t *l);
 
-/* One control step: send the inputs x, receive tf = {tau0 bits, tau1 bits, flags}.
+/* One control step: send the inputs x, receive tf = {tau0 bits, tau1 bits, [tau2 bits,]
+ * flags}.
  * The line received is left in line (cap bytes). 0, -1 when no answer came, -2 when
  * the answer is not a "T" line. */
-int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], char *line,
-                  size_t cap);
+int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[PIL_WORDS],
+                  char *line, size_t cap);
 
 /* Send "Q", close the pipes, wait for qemu (killed after 2 s). 1 when qemu exited
  * with status 0, else 0. */

@@ -244,7 +244,7 @@ static size_t put(char *buf, size_t len, size_t cap, const char *name, double v)
 
 unsigned long scn_hash(const scenario_t *s)
 {
-    char buf[2048];
+    char buf[RLARM_JOINTS == 2 ? 2048 : 4096];
     size_t n = 0, cap = sizeof buf;
     n = put(buf, n, cap, "model", (double)s->model);
     n = put(buf, n, cap, "dt", s->dt);
@@ -267,7 +267,30 @@ unsigned long scn_hash(const scenario_t *s)
         n = put(buf, n, cap, "x1", s->obs[k].x1);
         n = put(buf, n, cap, "y1", s->obs[k].y1);
     }
+#if RLARM_JOINTS > 2
+    /* the further joints and the arm: only in builds with more joints, so that the
+     * 2-joint build's hashes stay what they were */
+    for (int j = 2; j < RLARM_JOINTS; j++) {
+        n = put(buf, n, cap, "theta_min", s->th_min[j]);
+        n = put(buf, n, cap, "theta_max", s->th_max[j]);
+    }
+    const nlink_arm_t *a = &s->links;
+    for (int k = 0; k < a->n && k < NLINK_MAX; k++) {
+        n = put(buf, n, cap, "l", a->l[k]);
+        n = put(buf, n, cap, "m", a->m[k]);
+        n = put(buf, n, cap, "com", a->com[k]);
+        n = put(buf, n, cap, "inertia", a->inertia[k]);
+        n = put(buf, n, cap, "tau_max", a->tau_max[k]);
+    }
+    for (int k = 0; k < a->n_points && k < NLINK_MAX_POINTS; k++) {
+        n = put(buf, n, cap, "point_link", (double)a->pt[k].link);
+        n = put(buf, n, cap, "point_s", a->pt[k].s);
+        n = put(buf, n, cap, "point_m", a->pt[k].m);
+    }
+    n = put(buf, n, cap, "g", a->g);
+#endif
     if (n > cap - 1)
-        n = cap - 1; /* cannot happen: 2 KB holds 46 lines of at most 36 characters */
+        n = cap - 1; /* cannot happen: 2 KB holds 46 lines of at most 36 characters
+                        (three joints: 4 KB, 103 lines) */
     return (unsigned long)crc32_ieee(0, buf, n); /* CRC-32 of crc32.h */
 }

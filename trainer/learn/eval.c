@@ -7,13 +7,22 @@
 #include "learn/train.h"
 
 /* Section 8.4's two motions: tip (0.36, 0.20) between B and C in the top right, and
- * tip (0.30, -0.15) below C on the right, each at an IK solution that is free. */
+ * tip (0.30, -0.15) below C on the right, each at an IK solution that is free. With
+ * three links the same configurations with links 2 and 3 in line (theta3 = 0): the
+ * two make the paper's 0.25 m link 2, so the tip is at the same place. */
+#if RLARM_JOINTS == 2
 static const eval_start_t motions[2] = {
     {"motion1", {2.643, 1.080}, CS_REACHABLE},
     {"motion2", {1.948, 1.596}, CS_REACHABLE},
 };
+#else
+static const eval_start_t motions[2] = {
+    {"motion1", {2.643, 1.080, 0.0}, CS_REACHABLE},
+    {"motion2", {1.948, 1.596, 0.0}, CS_REACHABLE},
+};
+#endif
 
-int eval_greedy(void *ctx, const arm_state_t *s, double tau[2], double *v)
+int eval_greedy(void *ctx, const arm_state_t *s, double tau[RLARM_JOINTS], double *v)
 {
     const eval_greedy_t *g = ctx;
     float x[RLARM_INPUTS], out[RLARM_FUNCS];
@@ -21,24 +30,24 @@ int eval_greedy(void *ctx, const arm_state_t *s, double tau[2], double *v)
     trainer_input(s, x);
     cmac_tiles(g->layout, x, tiles);
     cmac_read(g->w, tiles, out);
-    tau[0] = out[RLARM_F_MU(0)];
-    tau[1] = out[RLARM_F_MU(1)];
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        tau[j] = out[RLARM_F_MU(j)];
     if (v)
         *v = out[RLARM_F_V];
     return 0;
 }
 
 static int add_start(const scenario_t *s, const cspace_t *map, const char *name,
-                     const double th[2], eval_start_t *out, int n, int max)
+                     const double th[RLARM_JOINTS], eval_start_t *out, int n, int max)
 {
     if (n >= max || !arm_start_ok(s, th))
         return n;
     eval_start_t *e = &out[n];
     memset(e->name, 0, sizeof e->name);
     strncpy(e->name, name, sizeof e->name - 1);
-    e->th[0] = th[0];
-    e->th[1] = th[1];
-    e->label = cspace_label(map, th[0], th[1]) == CS_REACHABLE ? CS_REACHABLE : CS_TRAPPED;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        e->th[j] = th[j];
+    e->label = cspace_label(map, th) == CS_REACHABLE ? CS_REACHABLE : CS_TRAPPED;
     return n + 1;
 }
 
@@ -47,14 +56,16 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
 {
     int n = 0;
     char name[16];
-    for (int i = 0; i < EVAL_GRID; i++) {
-        for (int j = 0; j < EVAL_GRID; j++) {
-            const double th[2] = {
-                s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (i + 0.5) / EVAL_GRID,
-                s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (j + 0.5) / EVAL_GRID};
-            snprintf(name, sizeof name, "grid%03d", i * EVAL_GRID + j);
-            n = add_start(s, map, name, th, out, n, max);
-        }
+    int cells = 1;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        cells *= EVAL_GRID;
+    for (int c = 0; c < cells; c++) {
+        double th[RLARM_JOINTS];
+        /* c in base EVAL_GRID, theta1 the most significant digit */
+        for (int j = RLARM_JOINTS - 1, r = c; j >= 0; j--, r /= EVAL_GRID)
+            th[j] = s->th_min[j] + (s->th_max[j] - s->th_min[j]) * (r % EVAL_GRID + 0.5) / EVAL_GRID;
+        snprintf(name, sizeof name, "grid%03d", c);
+        n = add_start(s, map, name, th, out, n, max);
     }
     for (int m = 0; m < 2; m++)
         n = add_start(s, map, motions[m].name, motions[m].th, out, n, max);
@@ -85,9 +96,13 @@ const char *eval_outcome_name(rl_event_kind_t k)
 int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn policy, void *ctx,
              eval_trace_fn trace, void *trace_ctx, eval_result_t *res)
 {
-    arm_state_t st = {{start->th[0], start->th[1]}, {0.0, 0.0}};
-    rl_event_t ev = {RL_EV_NONE, 0, {0.0f, 0.0f}};
-    double tau[2] = {0.0, 0.0}, prev[2] = {0.0, 0.0}, v = 0.0, change = 0.0;
+    arm_state_t st;
+    rl_event_t ev = {RL_EV_NONE, 0, {0.0f}};
+    double tau[RLARM_JOINTS] = {0.0}, prev[RLARM_JOINTS] = {0.0}, v = 0.0, change = 0.0;
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        st.th[j] = start->th[j];
+        st.thd[j] = 0.0;
+    }
     int step = 0;
     res->outcome = RL_EV_NONE;
     res->arrival_speed = 0.0;
@@ -97,7 +112,7 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
             return rc;
         /* The trace and the chattering measure show what the arm applies. */
         arm_saturate(s, tau, tau);
-        for (int j = 0; j < 2; j++) {
+        for (int j = 0; j < RLARM_JOINTS; j++) {
             if (step > 0)
                 change += fabs(tau[j] - prev[j]);
             prev[j] = tau[j];
@@ -114,10 +129,10 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
     res->steps = step;
     res->torque_change = step > 1 ? change / (step - 1) : 0.0;
     if (res->outcome == RL_EV_SUCCESS)
-        res->arrival_speed = fabs(st.thd[0]) + fabs(st.thd[1]);
+        res->arrival_speed = trainer_speed(&st);
     if (trace) {
-        const double zero[2] = {0.0, 0.0};
-        double vend = 0.0, ignored[2];
+        const double zero[RLARM_JOINTS] = {0.0};
+        double vend = 0.0, ignored[RLARM_JOINTS];
         policy(ctx, &st, ignored, &vend);
         trace(trace_ctx, step, step * s->dt, &st, zero, vend, eval_outcome_name(res->outcome));
     }

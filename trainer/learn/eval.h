@@ -1,9 +1,9 @@
 /*
  * eval.h - evaluation of a policy from a fixed, documented set of start states.
  *
- * The fixed set: the centres of a 20 x 20 grid over the joint box that are
- * collision-free and not already at the destination (named gridNNN, row-major
- * in theta1 then theta2), and the two motions of Section 8.4: motion1 "between
+ * The fixed set: the centres of a 20 x 20 grid (three joints: 10 x 10 x 10) over
+ * the joint box that are collision-free and not already at the destination (named
+ * gridNNN, row-major in theta1 then theta2 ...), and the two motions of Section 8.4: motion1 "between
  * B and C in the top right" and motion2 "below C on the right". Optionally N
  * random starts (randNNNN) drawn as in training from a given seed. Each start is
  * labelled reachable or trapped by the configuration-space map.
@@ -15,33 +15,34 @@
 #include "sim/arm.h"
 #include "sim/cspace.h"
 
-#define EVAL_GRID 20
+#define EVAL_GRID (RLARM_JOINTS == 2 ? 20 : 10)
 #define EVAL_MAX_STARTS 4096
 
 /* One start state, at rest. */
 typedef struct {
     char name[16];     /* gridNNN, motion1, motion2, randNNNN */
-    double th[2];      /* rad */
+    double th[RLARM_JOINTS]; /* rad */
     cs_label_t label;  /* CS_REACHABLE or CS_TRAPPED */
 } eval_start_t;
 
 /* Gives the torques (Nm) to apply in state s, and optionally the critic's V there
  * (may be NULL). Returns 0, or non-zero to abort the run (a failed link). */
-typedef int (*eval_policy_fn)(void *ctx, const arm_state_t *s, double tau[2], double *v);
+typedef int (*eval_policy_fn)(void *ctx, const arm_state_t *s, double tau[RLARM_JOINTS],
+                              double *v);
 
 /* The greedy policy of a table: tau_j = mu_j(x), no sampling (saturated by the arm). */
 typedef struct {
     const cmac_layout_t *layout; /* the CMAC */
     const float *w;              /* its weights */
 } eval_greedy_t;
-int eval_greedy(void *ctx, const arm_state_t *s, double tau[2], double *v);
+int eval_greedy(void *ctx, const arm_state_t *s, double tau[RLARM_JOINTS], double *v);
 
 /* The outcome of one start. */
 typedef struct {
     rl_event_kind_t outcome; /* RL_EV_SUCCESS, RL_EV_OBSTACLE, RL_EV_LIMIT, or RL_EV_NONE = timeout */
     int steps;               /* control steps taken */
-    double arrival_speed;    /* |th1dot| + |th2dot| at success, rad/s */
-    double torque_change;    /* mean over steps of |dtau1| + |dtau2|, Nm: chattering (Section 9.3) */
+    double arrival_speed;    /* sum_j |thjdot| at success, rad/s */
+    double torque_change;    /* mean over steps of sum_j |dtau_j|, Nm: chattering (Section 9.3) */
 } eval_result_t;
 
 /* The fixed set, then n_random random starts from seed; returns the count (<= max). */
@@ -52,7 +53,7 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
  * and V there, event "none"; then once the final state with zero torques, V there
  * and the outcome name. t = step * dt, s. (io/csv.h writes it as a trace file.) */
 typedef void (*eval_trace_fn)(void *ctx, int step, double t, const arm_state_t *s,
-                              const double tau[2], double v, const char *event);
+                              const double tau[RLARM_JOINTS], double v, const char *event);
 
 /* Run the policy from one start for at most s->max_steps steps; trace (may be NULL)
  * sees every step. Returns the policy's non-zero code if it aborted, else 0. */

@@ -12,21 +12,33 @@
 int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p)
 {
     float pos_width;
-    uint32_t pos_q;
+    uint32_t pos_q, joints = 2u;
     if (strcmp(name, "case1") == 0) {
         pos_width = 1.0f; /* resolution 0.25 rad */
         pos_q = 6u;
-    } else if (strcmp(name, "case2") == 0) {
+    } else if (strcmp(name, "case2") == 0 || strcmp(name, PRESET_3LINK) == 0) {
         pos_width = 0.5f; /* resolution 0.125 rad */
         pos_q = 12u;
+        joints = strcmp(name, "case2") == 0 ? 2u : 3u;
     } else {
         return -1;
     }
-    const float lo[RLARM_INPUTS] = {(float)s->th_min[0], CYCLE_VEL_LO, (float)s->th_min[1],
-                                    CYCLE_VEL_LO};
-    const float width[RLARM_INPUTS] = {pos_width, VEL_WIDTH, pos_width, VEL_WIDTH};
-    const uint32_t q[RLARM_INPUTS] = {pos_q, VEL_Q, pos_q, VEL_Q};
-    const uint32_t direct = RLARM_CMAC_K * pos_q * pos_q * VEL_Q * VEL_Q;
+    if (joints != RLARM_JOINTS)
+        return -1; /* a preset for another build */
+    float lo[RLARM_INPUTS], width[RLARM_INPUTS];
+    uint32_t q[RLARM_INPUTS], direct = RLARM_CMAC_K;
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        lo[2 * j] = (float)s->th_min[j];
+        width[2 * j] = pos_width;
+        q[2 * j] = pos_q;
+        lo[2 * j + 1] = CYCLE_VEL_LO;
+        width[2 * j + 1] = VEL_WIDTH;
+        q[2 * j + 1] = VEL_Q;
+        direct *= pos_q * VEL_Q;
+    }
+    /* three links: 4 x 12^3 x 6^3 = 1.5 M cells direct; hashed by default */
+    if (size == 0u && RLARM_JOINTS > 2)
+        size = PRESET_3LINK_SIZE;
     if (cmac_layout_init(&p->layout, lo, width, q, size ? size : direct) != CMAC_OK)
         return -1;
     memset(p->name, 0, sizeof p->name);
@@ -46,10 +58,10 @@ int trainer_init(trainer_t *t, const scenario_t *s, const preset_t *p, float *w,
 
 void trainer_input(const arm_state_t *s, float x[RLARM_INPUTS])
 {
-    x[0] = (float)s->th[0];
-    x[1] = (float)s->thd[0];
-    x[2] = (float)s->th[1];
-    x[3] = (float)s->thd[1];
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        x[2 * j] = (float)s->th[j];
+        x[2 * j + 1] = (float)s->thd[j];
+    }
 }
 
 /* Uniform double in [lo, hi) from 32 random bits. */
@@ -61,10 +73,19 @@ static double uniform_in(prng_t *g, double lo, double hi)
 void trainer_random_start(const scenario_t *s, prng_t *g, arm_state_t *st)
 {
     do {
-        st->th[0] = uniform_in(g, s->th_min[0], s->th_max[0]);
-        st->th[1] = uniform_in(g, s->th_min[1], s->th_max[1]);
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            st->th[j] = uniform_in(g, s->th_min[j], s->th_max[j]);
     } while (!arm_start_ok(s, st->th));
-    st->thd[0] = st->thd[1] = 0.0;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        st->thd[j] = 0.0;
+}
+
+double trainer_speed(const arm_state_t *s)
+{
+    double v = 0.0;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        v += fabs(s->thd[j]);
+    return v;
 }
 
 rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st)
@@ -88,7 +109,9 @@ rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train
     agent_step(a, x, 0.0f, AGENT_GO, tau);
     st->trials++;
     for (int step = 0; step < s->max_steps; step++) {
-        const double torque[2] = {tau[0], tau[1]};
+        double torque[RLARM_JOINTS];
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            torque[j] = tau[j];
         rl_event_t ev;
         t->step(s, &arm, torque, 0, &ev);
         const float r = reward_schedule(&ev);
@@ -121,7 +144,7 @@ rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train
         break;
     }
     if (end == RL_EV_SUCCESS)
-        st->arrival_speed_sum += fabs(arm.thd[0]) + fabs(arm.thd[1]);
+        st->arrival_speed_sum += trainer_speed(&arm);
     st->return_sum += ret;
     return end;
 }

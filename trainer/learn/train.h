@@ -19,10 +19,16 @@ typedef struct {
     learner_params_t params; /* learning constants */
 } preset_t;
 
+/* The three-link preset (build/rlarm3): case2's quantization for each of the three
+ * joints (6 inputs), hashed into PRESET_3LINK_SIZE cells unless a size is given. */
+#define PRESET_3LINK "case2-3link"
+#define PRESET_3LINK_SIZE 262144u
+
 /* Fill p with preset `name` (case1: positions 1.0 rad x Q 6; case2: 0.5 rad x Q 12;
  * velocities 4 rad/s x Q 6 from -12 rad/s; positions from the lower joint limits of s).
- * size = 0 keeps the direct size K*prod(Q); another power of two hashes into it.
- * 0, or -1 when the name or size is not allowed. */
+ * size = 0 keeps the direct size K*prod(Q) (case2-3link: PRESET_3LINK_SIZE); another
+ * power of two hashes into it. 0, or -1 when the name or size is not allowed or the
+ * preset is for another joint count than the build's (case1, case2: 2; case2-3link: 3). */
 int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p);
 
 /* Outcome counts of some trials. */
@@ -30,12 +36,13 @@ typedef struct {
     uint32_t trials, successes, obstacle_hits, limit_hits, timeouts, speed_penalties;
     uint64_t steps;             /* control steps taken */
     double return_sum;          /* sum over trials of the undiscounted return */
-    double arrival_speed_sum;   /* sum over successes of |th1dot| + |th2dot|, rad/s */
+    double arrival_speed_sum;   /* sum over successes of sum_j |thjdot|, rad/s */
 } train_stats_t;
 
 /* How the trainer moves the arm: arm_step, or a wrapper around it (the benchmark
  * records the steps of training to replay the simulation alone). */
-typedef void (*trainer_step_fn)(const scenario_t *s, arm_state_t *st, const double tau[2],
+typedef void (*trainer_step_fn)(const scenario_t *s, arm_state_t *st,
+                                const double tau[RLARM_JOINTS],
                                 int free_arm, rl_event_t *ev);
 
 /* A trainer: the task and the agent that learns it. The weights are the caller's
@@ -67,7 +74,10 @@ rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train
 /* n trials (one cycle is 5,000). */
 void trainer_cycle(trainer_t *t, uint32_t n, train_stats_t *st);
 
-/* The float CMAC input of a joint state: (th1, th1dot, th2, th2dot). */
+/* Sum over the joints of |thdot_j| (rad/s): the arrival speed. */
+double trainer_speed(const arm_state_t *s);
+
+/* The float CMAC input of a joint state: (th1, th1dot, th2, th2dot[, th3, th3dot]). */
 void trainer_input(const arm_state_t *s, float x[RLARM_INPUTS]);
 
 #endif /* RLARM_TRAIN_H */

@@ -3,6 +3,12 @@
  * kinematics, and the collision, joint-limit and destination checks of one
  * control step. Hosted (trainer) code, double precision.
  *
+ * The arm of a build has RLARM_JOINTS joints. The 2-joint build (build/rlarm)
+ * implements this header in arm.c (the fast two-link code, both models) and
+ * arm2.c; a build with more joints (build/rlarm3) implements the functions marked
+ * "every build" in arm_n.c, over the scenario's n-link arm (sim/nlink.h, the
+ * rigid model); the rest is two-link only.
+ *
  * Frame (PAPER-NOTES): shoulder at the origin, x right, y up, gravity -y.
  * theta1 from the downward vertical, counter-clockwise positive; theta2 relative,
  * link 2's absolute angle phi = theta1 - theta2.
@@ -26,8 +32,8 @@
 
 /* Joint state: angles (rad) and rates (rad/s). */
 typedef struct {
-    double th[2];
-    double thd[2];
+    double th[RLARM_JOINTS];
+    double thd[RLARM_JOINTS];
 } arm_state_t;
 
 /* Accelerations of the model at state s under torques tau (Nm).
@@ -50,9 +56,15 @@ void arm_fk(const double th[2], double elbow[2], double tip[2]);
  * after writing both; returns -1 when p is out of reach. */
 int arm_ik(const scenario_t *s, const double p[2], double sol[2][2]);
 
+/* Joint positions of angles th: p[0] the shoulder, p[j] joint j + 1, p[RLARM_JOINTS]
+ * the tip (m). Every build. */
+void arm_points(const scenario_t *s, const double th[RLARM_JOINTS],
+                double p[RLARM_JOINTS + 1][2]);
+
 /* Collision of configuration th in scenario s: fills ev (kind LIMIT with the joint,
- * OBSTACLE with the link, or NONE); ev->thd is left alone. Returns ev->kind != NONE. */
-int arm_collides(const scenario_t *s, const double th[2], rl_event_t *ev);
+ * OBSTACLE with the link, or NONE); ev->thd is left alone. Returns ev->kind != NONE.
+ * Every build. */
+int arm_collides(const scenario_t *s, const double th[RLARM_JOINTS], rl_event_t *ev);
 
 /* One control step of s->dt under torques tau (saturated here to +/- torque_max):
  * RK4 substeps, and between and within them checks of joint limits, obstacles and
@@ -62,19 +74,23 @@ int arm_collides(const scenario_t *s, const double th[2], rl_event_t *ev);
  * last configuration checked (at the event for success, just before it for a
  * collision) and ev->thd the rates there (the rates before the collision).
  * With no event, ev->kind = RL_EV_NONE and ev->thd are the rates at the end of the step.
- * free_arm != 0 ignores obstacles, limits and destination (the `simulate` command). */
-void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int free_arm,
-              rl_event_t *ev);
+ * free_arm != 0 ignores obstacles, limits and destination (the `simulate` command).
+ * Every build (more joints: every link against every obstacle, every joint's limit). */
+void arm_step(const scenario_t *s, arm_state_t *st, const double tau[RLARM_JOINTS],
+              int free_arm, rl_event_t *ev);
 
-/* 1 when the tip of configuration th is within s->tol of s->dest. */
-int arm_at_dest(const scenario_t *s, const double th[2]);
+/* 1 when the tip of configuration th is within s->tol of s->dest. Every build. */
+int arm_at_dest(const scenario_t *s, const double th[RLARM_JOINTS]);
 
-/* 1 when th may start a trial: collision-free and not already at the destination. */
-int arm_start_ok(const scenario_t *s, const double th[2]);
+/* 1 when th may start a trial: collision-free and not already at the destination.
+ * Every build. */
+int arm_start_ok(const scenario_t *s, const double th[RLARM_JOINTS]);
 
 /* The torques the arm gets for the asked-for tau: saturated to +/- torque_max, and
  * a NaN torque is none (PAPER-NOTES: the eligibility uses the asked-for torque, the
- * arm the saturated one). arm_step applies it; eval shows it in the trace. */
-void arm_saturate(const scenario_t *s, const double tau[2], double out[2]);
+ * arm the saturated one). arm_step applies it; eval shows it in the trace. Every build (more joints: joint
+ * j to +/- s->links.tau_max[j]). */
+void arm_saturate(const scenario_t *s, const double tau[RLARM_JOINTS],
+                  double out[RLARM_JOINTS]);
 
 #endif /* RLARM_ARM_H */

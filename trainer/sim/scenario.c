@@ -11,14 +11,16 @@ void scn_default(scenario_t *s)
         {0.26, -0.02, 0.48, 0.10},   /* C: right, below B */
     };
     memset(s, 0, sizeof *s);
-    s->model = ARM_MODEL_PAPER;
+    s->model = RLARM_JOINTS == 2 ? ARM_MODEL_PAPER : ARM_MODEL_RIGID;
     s->dt = 0.02;
     s->substep = 0.01;
     s->torque_max = 20.0;
     s->th_min[0] = SCN_PI / 4.0;
     s->th_max[0] = 7.0 * SCN_PI / 4.0;
-    s->th_min[1] = -3.0 * SCN_PI / 4.0;
-    s->th_max[1] = 3.0 * SCN_PI / 4.0;
+    for (int j = 1; j < RLARM_JOINTS; j++) {
+        s->th_min[j] = -3.0 * SCN_PI / 4.0;
+        s->th_max[j] = 3.0 * SCN_PI / 4.0;
+    }
     s->dest[0] = -0.193;
     s->dest[1] = 0.395;
     s->tol = 0.03;
@@ -27,5 +29,12 @@ void scn_default(scenario_t *s)
     s->max_steps = 100;
     s->n_obstacles = 3;
     memcpy(s->obs, obs, sizeof obs);
+#if RLARM_JOINTS == 2
+    nlink_paper_arm(&s->links);
+#elif RLARM_JOINTS == 3
+    nlink_three_arm(&s->links);
+#else
+#error "no default arm for this RLARM_JOINTS (2 or 3)"
+#endif
 }
 

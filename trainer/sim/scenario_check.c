@@ -10,7 +10,11 @@
 
 #include "sim/arm.h"
 
+#if RLARM_JOINTS == 2
 #define SCN_REACH (ARM_L1 + ARM_L2) /* radius of the reachable disc, m */
+#else
+#define SCN_REACH (0.23 + 0.15 + 0.10) /* nlink_three_arm's reach, m */
+#endif
 
 /* ---- fields ------------------------------------------------------------------ */
 
@@ -143,9 +147,34 @@ static int check_limits(const scenario_t *s, scn_fail_t *e)
     if (!(s->th_min[1] < s->th_max[1]))
         return scn_fail(e, SCN_F_TH2MAX, SCN_BIT(SCN_F_TH2MIN),
                         "%.17g is not above theta2_min = %.17g", s->th_max[1], s->th_min[1]);
+#if RLARM_JOINTS > 2
+    /* the further joints and the links are built in (scn_default), not file keys */
+    if (s->model != ARM_MODEL_RIGID)
+        return scn_fail(e, SCN_F_MODEL, 0, "the paper model has two links (allowed: rigid)");
+    if (s->links.n != RLARM_JOINTS || nlink_check(&s->links) != 0)
+        return scn_fail(e, SCN_F_MODEL, 0, "the arm is not a valid %d-link arm", RLARM_JOINTS);
+#endif
     return 0;
 }
 
+/* Cell centres of an n^J grid over the joint box that are free starts
+ * (arm_start_ok), or with at_dest != 0 collision-free with the tip at D. */
+static int grid_count(const scenario_t *s, int n, int at_dest)
+{
+    int cells = 1, count = 0;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        cells *= n;
+    for (int c = 0; c < cells; c++) {
+        double th[RLARM_JOINTS];
+        rl_event_t ev;
+        for (int j = RLARM_JOINTS - 1, r = c; j >= 0; j--, r /= n)
+            th[j] = s->th_min[j] + (s->th_max[j] - s->th_min[j]) * (r % n + 0.5) / n;
+        count += at_dest ? !arm_collides(s, th, &ev) && arm_at_dest(s, th) : arm_start_ok(s, th);
+    }
+    return count;
+}
+
+#if RLARM_JOINTS == 2
 /* At least one IK solution of D inside the joint box and collision-free. */
 static int check_dest(const scenario_t *s, scn_fail_t *e)
 {
@@ -165,30 +194,45 @@ static int check_dest(const scenario_t *s, scn_fail_t *e)
                 "collision-free (allowed: at least one)",
                 s->dest[0], s->dest[1]);
 }
+#else
+/* More joints: some collision-free configuration of a grid over the joint box
+ * has its tip within tol of D. */
+#define DEST_GRID 40
+static int check_dest(const scenario_t *s, scn_fail_t *e)
+{
+    const unsigned inv = SCN_BIT(SCN_F_TH1MIN) | SCN_BIT(SCN_F_TH1MAX) | SCN_BIT(SCN_F_TH2MIN) |
+                         SCN_BIT(SCN_F_TH2MAX) | SCN_BIT(SCN_F_OBS) | SCN_BIT(SCN_F_TOL);
+    if (!(hypot(s->dest[0], s->dest[1]) < SCN_REACH))
+        return scn_fail(e, SCN_F_DEST, 0, "(%.17g, %.17g) is out of reach (allowed: |D| < %g m)",
+                        s->dest[0], s->dest[1], SCN_REACH);
+    if (grid_count(s, DEST_GRID, 1) > 0)
+        return 0;
+    return scn_fail(e, SCN_F_DEST, inv,
+                "(%.17g, %.17g): no configuration of a %d^%d grid over the joint limits is "
+                "collision-free with the tip within tol (allowed: at least one)",
+                s->dest[0], s->dest[1], DEST_GRID, RLARM_JOINTS);
+}
+#endif
 
 /* Room to train: enough collision-free starts away from D on a coarse grid of the
  * joint box (training draws starts by rejection and would never find one). */
-#define ROOM_GRID 50
+#define ROOM_GRID (RLARM_JOINTS == 2 ? 50 : 14)
 #define ROOM_MIN 25
 
 static int check_room(const scenario_t *s, scn_fail_t *e)
 {
     const unsigned inv = SCN_BIT(SCN_F_TH1MIN) | SCN_BIT(SCN_F_TH1MAX) | SCN_BIT(SCN_F_TH2MIN) |
                          SCN_BIT(SCN_F_TH2MAX) | SCN_BIT(SCN_F_DEST) | SCN_BIT(SCN_F_TOL);
-    int free_n = 0;
-    for (int i = 0; i < ROOM_GRID; i++)
-        for (int j = 0; j < ROOM_GRID; j++) {
-            const double th[2] = {
-                s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (i + 0.5) / ROOM_GRID,
-                s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (j + 0.5) / ROOM_GRID};
-            free_n += arm_start_ok(s, th);
-        }
+    int cells = 1;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        cells *= ROOM_GRID;
+    const int free_n = grid_count(s, ROOM_GRID, 0);
     if (free_n >= ROOM_MIN)
         return 0;
     return scn_fail(e, SCN_F_OBS, inv,
                 "only %d of %d configurations on a grid are free starts (collision-free, away "
                 "from dest; allowed: at least %d)",
-                free_n, ROOM_GRID * ROOM_GRID, ROOM_MIN);
+                free_n, cells, ROOM_MIN);
 }
 
 int scn_check(const scenario_t *s, scn_fail_t *e)
