@@ -157,8 +157,14 @@ $(BUILD)/three_link: tests/three_link/check_three_link.c $(CORE_SRC) Makefile | 
 	@mkdir -p $(dir $@)
 	$(CC) $(CORE_WARN) $(TEST_WARN) $(CFLAGS) $(FPFLAGS) -Iinclude -DRLARM_JOINTS=3 \
 	    tests/three_link/check_three_link.c $(CORE_SRC) -o $@ $$(pkg-config --cflags --libs check) -lm
-check-3link: $(BUILD)/three_link
+# The three-link trainer's own tests (tests/three_link/check_arm3.c) on the
+# objects of build/rlarm3.
+$(BUILD)/three_link_arm: tests/three_link/check_arm3.c $(filter-out $(J3_MAIN_O),$(J3_O)) Makefile | deps-check
+	$(CC) $(WARN) $(TEST_WARN) $(HOST_CFLAGS) $(J3_DEFS) $(INC) $$(pkg-config --cflags check) \
+	    $(filter %.c %.o,$^) -o $@ $$(pkg-config --libs check) -lm
+check-3link: $(BUILD)/three_link $(BUILD)/three_link_arm
 	CK_FORK=no ./$(BUILD)/three_link
+	CK_FORK=no ./$(BUILD)/three_link_arm
 CHECK_EXTRA += check-3link
 
 # The numbers of training, pinned: tables and log CRCs of three short runs

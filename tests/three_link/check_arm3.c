@@ -1,0 +1,235 @@
+/* check_arm3.c - the three-link trainer (the trainer's sources built with
+ * RLARM_JOINTS=3, as build/rlarm3): collisions of every link and joint, no
+ * tunnelling, the 3-D configuration-space map, and a short training run that
+ * improves. Its own runner: the suites of tests/check_*.c are 2-joint. */
+#include <check.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "learn/eval.h"
+#include "learn/train.h"
+#include "sim/arm.h"
+#include "sim/cspace.h"
+#include "sim/scenario_check.h"
+
+RLARM_STATIC_ASSERT(RLARM_JOINTS == 3, built_for_three_joints);
+
+/* 1 when point (x, y) is in the closed rectangle r. */
+static int in_rect(double x, double y, const scn_rect_t *r)
+{
+    return x >= r->x0 && x <= r->x1 && y >= r->y0 && y <= r->y1;
+}
+
+/* Random configurations against a brute-force test: 400 points along every link.
+ * A sampled hit must be reported as that link (the first link hit, in link
+ * order) and a reported miss has no sampled hit; every link is seen hitting. */
+START_TEST(test_every_link_collides)
+{
+    scenario_t s;
+    scn_default(&s);
+    prng_t g;
+    prng_seed(&g, 7u, 1u);
+    int hits[3] = {0, 0, 0};
+    for (int n = 0; n < 20000; n++) {
+        double th[3], p[4][2];
+        for (int j = 0; j < 3; j++)
+            th[j] = s.th_min[j] + 1e-6 + (s.th_max[j] - s.th_min[j] - 2e-6) *
+                                              ((double)prng_u32(&g) / 4294967296.0);
+        arm_points(&s, th, p);
+        int first = -1;
+        for (int l = 0; l < 3 && first < 0; l++)
+            for (int k = 0; k <= 400 && first < 0; k++) {
+                const double f = k / 400.0;
+                const double x = p[l][0] + f * (p[l + 1][0] - p[l][0]);
+                const double y = p[l][1] + f * (p[l + 1][1] - p[l][1]);
+                for (int o = 0; o < s.n_obstacles; o++)
+                    if (in_rect(x, y, &s.obs[o]))
+                        first = l;
+            }
+        rl_event_t ev;
+        const int c = arm_collides(&s, th, &ev);
+        if (first >= 0) {
+            ck_assert_int_eq(ev.kind, RL_EV_OBSTACLE);
+            ck_assert_int_le(ev.joint, first);
+            hits[first]++;
+        } else if (!c) {
+            ck_assert_int_eq(ev.kind, RL_EV_NONE);
+        }
+    }
+    for (int l = 0; l < 3; l++)
+        ck_assert_int_gt(hits[l], 100);
+}
+END_TEST
+
+START_TEST(test_joint_limits)
+{
+    scenario_t s;
+    scn_default(&s);
+    for (int j = 0; j < 3; j++) {
+        for (int side = 0; side < 2; side++) {
+            double th[3] = {SCN_PI, 0.3, -0.2}; /* upright, free */
+            rl_event_t ev;
+            ck_assert(!arm_collides(&s, th, &ev));
+            th[j] = side ? s.th_max[j] + 1e-9 : s.th_min[j] - 1e-9;
+            ck_assert(arm_collides(&s, th, &ev));
+            ck_assert_int_eq(ev.kind, RL_EV_LIMIT);
+            ck_assert_int_eq(ev.joint, j);
+        }
+    }
+    double th[3] = {SCN_PI, 0.3, NAN};
+    rl_event_t ev;
+    ck_assert(arm_collides(&s, th, &ev) && ev.kind == RL_EV_LIMIT && ev.joint == 2);
+}
+END_TEST
+
+/* Link 3 spun fast past a short thin wall that neither the start nor the end of
+ * the step touches: the checks between substeps find it; with check_step larger
+ * than the motion they would not (the link would tunnel). */
+START_TEST(test_no_tunnelling)
+{
+    scenario_t s;
+    scn_default(&s);
+    s.n_obstacles = 1;
+    s.obs[0] = (scn_rect_t){0.47, 0.03, 0.48, 0.031};
+    s.dest[0] = -0.3; /* far away */
+    s.dest[1] = 0.0;
+    /* straight to the right, joint 3 turning link 3 up (phi3 grows: thd3 < 0) */
+    const arm_state_t start = {{SCN_PI / 2, 0.0, 0.0}, {0.0, 0.0, -40.0}};
+    const double tau[3] = {0.0, 0.0, 0.0};
+    double p[4][2];
+    arm_state_t st = start;
+    rl_event_t ev;
+    arm_step(&s, &st, tau, 1, &ev); /* free: where does the step end? */
+    arm_points(&s, st.th, p);
+    ck_assert_double_gt(atan2(p[3][1] - p[2][1], p[3][0] - p[2][0]), 0.5); /* well past */
+    ck_assert(!arm_collides(&s, st.th, &ev));
+    st = start;
+    arm_step(&s, &st, tau, 0, &ev);
+    ck_assert_int_eq(ev.kind, RL_EV_OBSTACLE);
+    ck_assert_int_eq(ev.joint, 2);
+    ck_assert(!arm_collides(&s, st.th, &ev)); /* the state is the last one before it */
+    s.check_step = 1.0;
+    st = start;
+    arm_step(&s, &st, tau, 0, &ev);
+    ck_assert_int_eq(ev.kind, RL_EV_NONE);
+}
+END_TEST
+
+START_TEST(test_default_is_valid)
+{
+    scenario_t s;
+    char err[256];
+    scn_default(&s);
+    ck_assert_int_eq(s.model, ARM_MODEL_RIGID);
+    ck_assert_int_eq(scn_validate(&s, err, sizeof err), 0);
+    s.model = ARM_MODEL_PAPER;
+    ck_assert_int_eq(scn_validate(&s, err, sizeof err), -1);
+    ck_assert(strstr(err, "model") != NULL);
+}
+END_TEST
+
+/* ---- the 3-D map ------------------------------------------------------------- */
+
+static cspace_t map;
+static scenario_t mscn;
+
+static void build_map(void)
+{
+    scn_default(&mscn);
+    cspace_build(&map, &mscn);
+}
+
+START_TEST(test_map)
+{
+    int n_free = 0, n_reach = 0;
+    for (int c = 0; c < CSPACE_CELLS; c++) {
+        n_free += map.cell[c] != CS_BLOCKED;
+        n_reach += map.cell[c] == CS_REACHABLE;
+    }
+    ck_assert_int_eq(n_free, map.n_free);
+    ck_assert_int_eq(n_reach, map.n_reachable);
+    /* trapped starts exist (below A) but are few */
+    ck_assert_int_gt(map.n_free - map.n_reachable, 0);
+    ck_assert_double_lt((double)(map.n_free - map.n_reachable) / map.n_free, 0.15);
+    /* links 2 and 3 in line give the paper's arm: its IK solutions of D, and the
+     * motions' starts, are reachable; straight below the shelf A is trapped */
+    const double ik[2][3] = {{3.164, -0.827, 0.0}, {4.028, 0.827, 0.0}};
+    for (int k = 0; k < 2; k++)
+        ck_assert_int_eq(cspace_label(&map, ik[k]), CS_REACHABLE);
+    ck_assert_int_eq(cspace_label(&map, (const double[3]){2.643, 1.080, 0.0}), CS_REACHABLE);
+    ck_assert_int_eq(cspace_label(&map, (const double[3]){5.4, 0.0, 0.0}), CS_TRAPPED);
+    ck_assert_int_eq(cspace_label(&map, (const double[3]){0.5, 0.0, 0.0}), CS_BLOCKED);
+    /* every cell with its tip at D is reachable */
+    for (int c = 0; c < CSPACE_CELLS; c += 7) {
+        double th[3];
+        cspace_centre(&map, c, th);
+        if (map.cell[c] != CS_BLOCKED && arm_at_dest(&mscn, th))
+            ck_assert_int_eq(map.cell[c], CS_REACHABLE);
+    }
+}
+END_TEST
+
+/* ---- a short training run ------------------------------------------------------ */
+
+static float w[PRESET_3LINK_SIZE * RLARM_FUNCS];
+
+START_TEST(test_training_improves)
+{
+    scenario_t s;
+    preset_t p;
+    trainer_t t;
+    scn_default(&s);
+    ck_assert_int_eq(preset_get(PRESET_3LINK, &s, 0, &p), 0);
+    ck_assert_uint_eq(p.layout.size, PRESET_3LINK_SIZE);
+    ck_assert_uint_eq(p.layout.hashed, 1u);
+    ck_assert_int_eq(preset_get("case2", &s, 0, &p), -1); /* a 2-joint preset */
+    ck_assert_int_eq(preset_get(PRESET_3LINK, &s, 0, &p), 0);
+    ck_assert_int_eq(trainer_init(&t, &s, &p, w, 1, 1), AGENT_OK);
+    train_stats_t first, last;
+    memset(&first, 0, sizeof first);
+    memset(&last, 0, sizeof last);
+    for (int c = 0; c < 20; c++) {
+        train_stats_t *st = c < 5 ? &first : &last;
+        if (c >= 5 && c < 15) {
+            train_stats_t ignored;
+            memset(&ignored, 0, sizeof ignored);
+            st = &ignored;
+        }
+        trainer_cycle(&t, 5000u, st);
+    }
+    /* cycles 16-20 against 1-5 (seed 1 measured: successes 428 against 282,
+     * steps 130 k against 108 k) */
+    ck_assert_uint_gt(last.successes, first.successes * 13u / 10u);
+    ck_assert_uint_gt(last.steps, first.steps * 11u / 10u);
+}
+END_TEST
+
+static Suite *arm3_suite(void)
+{
+    Suite *su = suite_create("arm3");
+    TCase *c = tcase_create("collisions");
+    tcase_add_test(c, test_every_link_collides);
+    tcase_add_test(c, test_joint_limits);
+    tcase_add_test(c, test_no_tunnelling);
+    tcase_add_test(c, test_default_is_valid);
+    suite_add_tcase(su, c);
+    TCase *m = tcase_create("cspace");
+    tcase_add_unchecked_fixture(m, build_map, NULL);
+    tcase_add_test(m, test_map);
+    suite_add_tcase(su, m);
+    TCase *t = tcase_create("training");
+    tcase_set_timeout(t, 120);
+    tcase_add_test(t, test_training_improves);
+    suite_add_tcase(su, t);
+    return su;
+}
+
+int main(void)
+{
+    SRunner *sr = srunner_create(arm3_suite());
+    srunner_run_all(sr, CK_NORMAL);
+    const int failed = srunner_ntests_failed(sr);
+    srunner_free(sr);
+    return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
