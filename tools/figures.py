@@ -38,7 +38,8 @@ from summary import PAPER, run_case  # noqa: E402
 GP = os.path.join(HERE, "gnuplot")
 SURF_N = 181          # grid points per joint for the surfaces
 SURF_RATE = 0.5       # th1dot = th2dot for the surfaces, rad/s (Section 8.3)
-CASE_TITLE = {"case1": "Case 1 (0.25 rad)", "case2": "Case 2 (0.125 rad)"}
+CASE_TITLE = {"case1": "Case 1 (0.25 rad)", "case2": "Case 2 (0.125 rad)",
+              "case2-3link": "three links, Case 2 per joint (0.125 rad), hashed"}
 OUTCOME_STYLE = ("success", "collision", "timeout")
 
 
@@ -251,19 +252,21 @@ def describe_start(tr):
 def motion(p, run, name, case, start, tr, scn, scene_gp):
     n = len(tr["step"]) - 1
     ev = rlarm_io.trace_outcome(tr)
+    joints = ("elbow", "wrist", "tip") if "wrist_x" in tr else ("elbow", "tip")
     arm = p.path("%s_arm_%s.dat" % (name, start))
     with open(arm, "w") as fh:
-        fh.write("# x y step: the arm (shoulder, elbow, tip) at every step, one block each\n")
+        fh.write("# x y step: the arm (shoulder, %s) at every step, one block each\n"
+                 % ", ".join(joints))
         for k in range(n + 1):
-            fh.write("0 0 %d\n%.5f %.5f %d\n%.5f %.5f %d\n\n" % (
-                k, tr["elbow_x"][k], tr["elbow_y"][k], k, tr["tip_x"][k], tr["tip_y"][k], k))
+            fh.write("0 0 %d\n" % k + "".join("%.5f %.5f %d\n" % (tr[j + "_x"][k], tr[j + "_y"][k], k)
+                                               for j in joints) + "\n")
     tip = write_table(p.path("%s_tip_%s.dat" % (name, start)), ("tip_x", "tip_y", "step"),
                       (tr["tip_x"], tr["tip_y"], tr["step"]))
     ends = p.path("%s_ends_%s.dat" % (name, start))
     with open(ends, "w") as fh:
         for k in (0, n):
-            fh.write("0 0\n%.5f %.5f\n%.5f %.5f\n\n\n" % (tr["elbow_x"][k], tr["elbow_y"][k],
-                                                         tr["tip_x"][k], tr["tip_y"][k]))
+            fh.write("0 0\n" + "".join("%.5f %.5f\n" % (tr[j + "_x"][k], tr[j + "_y"][k])
+                                        for j in joints) + "\n\n")
     paper = ""
     if case == "case2" and start in ("motion1", "motion2"):
         paper = " (paper's Motion %s: %d steps)" % (start[-1], PAPER["case2"][start])
@@ -274,7 +277,10 @@ def motion(p, run, name, case, start, tr, scn, scene_gp):
     made = [p.plot("workspace", "%s_workspace_%s" % (name, start), arm=arm, tip=tip, ends=ends,
                    scene=scene_gp, nsteps=str(n), event=ev,
                    ttl="Workspace: " + ttl,
-                   start="θ_1 = %.2f, θ_2 = %.2f rad" % (tr["theta1"][0], tr["theta2"][0]))]
+                   start=", ".join("θ_%d = %.2f" % (j, tr["theta%d" % j][0])
+                                   for j in range(1, len(joints) + 1)) + " rad")]
+    if "wrist_x" in tr:
+        return made  # trace.gp draws two joints; the three-link trace stays in the CSV
     tdat = write_table(p.path("%s_trace_%s.dat" % (name, start)),
                        ("step", "theta1", "theta2", "theta1dot", "theta2dot", "tau1", "tau2", "V"),
                        (tr["step"], tr["theta1"], tr["theta2"], tr["theta1dot"], tr["theta2dot"],
@@ -380,12 +386,30 @@ MAIN = (("learning_compare", "learning_compare"), ("{run}_learning", "learning")
         ("{run}_cspace", "cspace"), ("tablesize", "tablesize"))
 
 
+def motions(p, run, name, case, scn):
+    """The figures of every trace_<start>.csv of the run."""
+    made = []
+    scene_gp = scene(p, scn)
+    traces = sorted(f for f in os.listdir(run) if f.startswith("trace_") and f.endswith(".csv"))
+    if not traces:
+        print("figures: no trace_*.csv in %s: motion figures skipped" % run)
+    for f in traces:
+        start = f[len("trace_"):-len(".csv")]
+        made += motion(p, run, name, case, start, rlarm_io.read_trace(os.path.join(run, f)),
+                       scn, scene_gp)
+    return made
+
+
 def draw_run(p, run, scn, args):
     name = os.path.basename(os.path.realpath(run).rstrip("/"))
     case = run_case(run)[0]
     made = []
     log = rlarm_io.read_log(os.path.join(run, "log.csv"))
     made.append(learning(p, run, name, case, log))
+    if case.endswith("-3link"):
+        # three links (build/rlarm3): the learning curve and the traced motions in
+        # the workspace; the surfaces and the map are two-dimensional
+        return name, made + motions(p, run, name, case, scn)
     tb = os.path.join(run, "tables.bin")
     if os.path.exists(tb):
         t = rlarm_tables.Tables.load(tb)
@@ -398,14 +422,7 @@ def draw_run(p, run, scn, args):
     if ev is None:
         print("figures: no %s: evaluation starts not marked" % ev_path)
     made.append(cspace(p, name, case, get_cspace(args.rlarm, args.scenario, scn), ev, scn))
-    scene_gp = scene(p, scn)
-    traces = sorted(f for f in os.listdir(run) if f.startswith("trace_") and f.endswith(".csv"))
-    if not traces:
-        print("figures: no trace_*.csv in %s: motion figures skipped" % run)
-    for f in traces:
-        start = f[len("trace_"):-len(".csv")]
-        made += motion(p, run, name, case, start, rlarm_io.read_trace(os.path.join(run, f)),
-                       scn, scene_gp)
+    made += motions(p, run, name, case, scn)
     return name, made
 
 

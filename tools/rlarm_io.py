@@ -4,8 +4,9 @@ Every reader checks the header and the type of every field and raises
 FormatError("FILE:LINE: ...") naming the column, so a changed format fails loudly.
 
     read_log(path)       OUT/log.csv, one row per training cycle
-    read_eval(path)      OUT/eval.csv, one row per evaluation start
-    read_trace(path)     OUT/trace_<start>.csv, one row per control step
+    read_eval(path)      OUT/eval.csv, one row per evaluation start (three links: theta3)
+    read_trace(path)     OUT/trace_<start>.csv, one row per control step (two links,
+                         or three: build/rlarm3 adds theta3, theta3dot, tau3, wrist_x/y)
     read_cspace(path)    the CSV of `rlarm cspace` (i1,i2,theta1,theta2,label)
     read_tablesize(path) runs/tablesize/tablesize.csv (firmware table-size study)
 
@@ -24,6 +25,10 @@ EVAL_COLUMNS = ("start", "theta1", "theta2", "label", "outcome", "steps", "arriv
                 "torque_change")
 TRACE_COLUMNS = ("step", "t", "theta1", "theta1dot", "theta2", "theta2dot", "tau1", "tau2",
                  "V", "elbow_x", "elbow_y", "tip_x", "tip_y", "event")
+EVAL3_COLUMNS = EVAL_COLUMNS[:3] + ("theta3",) + EVAL_COLUMNS[3:]
+TRACE3_COLUMNS = ("step", "t", "theta1", "theta1dot", "theta2", "theta2dot", "theta3",
+                  "theta3dot", "tau1", "tau2", "tau3", "V", "elbow_x", "elbow_y", "wrist_x",
+                  "wrist_y", "tip_x", "tip_y", "event")
 CSPACE_COLUMNS = ("i1", "i2", "theta1", "theta2", "label")
 TABLESIZE_COLUMNS = ("size_cells", "flash_bytes", "format", "successes", "collisions",
                      "timeouts", "starts")
@@ -42,6 +47,9 @@ _EVAL_TYPES = dict(start="s", theta1="f", theta2="f", label="s", outcome="s", st
 _TRACE_TYPES = dict(step="i", t="f", theta1="f", theta1dot="f", theta2="f", theta2dot="f",
                     tau1="f", tau2="f", V="f", elbow_x="f", elbow_y="f", tip_x="f",
                     tip_y="f", event="s")
+_EVAL3_TYPES = dict(_EVAL_TYPES, theta3="f")
+_TRACE3_TYPES = dict(_TRACE_TYPES, theta3="f", theta3dot="f", tau3="f", wrist_x="f",
+                     wrist_y="f")
 _CSPACE_TYPES = dict(i1="i", i2="i", theta1="f", theta2="f", label="i")
 _TABLESIZE_TYPES = dict(size_cells="i", flash_bytes="i", format="s", successes="i",
                         collisions="i", timeouts="i", starts="i")
@@ -120,6 +128,17 @@ def _check_values(name, d, col, allowed):
                           % (name, col, ",".join(bad), ",".join(allowed)))
 
 
+def _two_or_three(name, two, three):
+    """The (columns, types) of a two-link file, or of a three-link one (build/rlarm3)
+    when the file's header is exactly that."""
+    try:
+        with open(name, newline="") as fh:
+            header = fh.readline().strip()
+    except OSError:
+        return two  # read_csv reports it
+    return three if header == ",".join(three[0]) else two
+
+
 def read_log(path):
     """The cycle log. Checks that cycles run 1, 2, 3, ... and that collisions =
     obstacle_hits + limit_hits, as the trainer documents."""
@@ -140,8 +159,9 @@ def read_log(path):
 
 def read_eval(path):
     """The evaluation: one row per start."""
-    d = read_csv(path, EVAL_COLUMNS, _EVAL_TYPES)
     name = os.fspath(path)
+    d = read_csv(path, *_two_or_three(name, (EVAL_COLUMNS, _EVAL_TYPES),
+                                      (EVAL3_COLUMNS, _EVAL3_TYPES)))
     _check_values(name, d, "label", EVAL_LABELS)
     _check_values(name, d, "outcome", OUTCOMES)
     return d
@@ -149,8 +169,9 @@ def read_eval(path):
 
 def read_trace(path):
     """One traced motion: row k is the state after k control steps."""
-    d = read_csv(path, TRACE_COLUMNS, _TRACE_TYPES)
     name = os.fspath(path)
+    d = read_csv(path, *_two_or_three(name, (TRACE_COLUMNS, _TRACE_TYPES),
+                                      (TRACE3_COLUMNS, _TRACE3_TYPES)))
     n = len(d["step"])
     if n == 0:
         raise FormatError("%s: no rows" % name)

@@ -2,7 +2,9 @@
 #
 #   make figures        every figure of the last `make train` (runs/last), the Case 1 /
 #                       Case 2 overlay (training runs/case1-s1 and runs/case2-s1 first
-#                       if missing) and the table-size study if it exists, into $(FIG_DIR)
+#                       if missing), the three-link run runs/case2-3link-s1 (learning
+#                       curve and workspace motions; trained first if missing) and the
+#                       table-size study if it exists, into $(FIG_DIR)
 #   make summary        the Markdown summary of every run under runs/ beside the paper
 #   make readme-figures the main figures copied into tools/readme/ (for the README)
 #   make check-py       the Python tools' tests (part of `make check`)
@@ -31,7 +33,7 @@ figures: deps-figures
 	    $(MAKE) --no-print-directory train || exit 1; \
 	fi; \
 	last=$$(readlink runs/last); \
-	for c in case1 case2; do \
+	for c in case1 case2 case2-3link; do \
 	    if [ ! -e runs/$$c-s1/log.csv ]; then \
 	        echo "figures: no runs/$$c-s1 for the Case 1 / Case 2 overlay: make train CASE=$$c SEED=1"; \
 	        $(MAKE) --no-print-directory train CASE=$$c SEED=1 || exit 1; \
@@ -40,8 +42,8 @@ figures: deps-figures
 	if [ -n "$$last" ] && [ "$$(readlink runs/last)" != "$$last" ]; then \
 	    ln -sfn "$$last" runs/last && echo "figures: runs/last points at $$last again"; \
 	fi; \
-	compare=$$(for d in runs/case*-s*; do [ -f $$d/log.csv ] && echo $$d; done); \
-	$(PYTHON) tools/figures.py --run runs/last $(foreach r,$(FIG_RUNS),--run $(r)) \
+	compare=$$(for d in runs/case1-s* runs/case2-s*; do [ -f $$d/log.csv ] && echo $$d; done); \
+	$(PYTHON) tools/figures.py --run runs/last $(foreach r,runs/case2-3link-s1 $(FIG_RUNS),--run $(r)) \
 	    --compare $$compare --tablesize $(FIG_TABLESIZE) --out $(FIG_DIR) \
 	    --format $(FIG_FORMAT) --rlarm $(BUILD)/rlarm $(if $(FIG_SCENARIO),--scenario $(FIG_SCENARIO))
 
