@@ -101,6 +101,46 @@ firmware-learn: $(FW)/learn/rlarm_fw.elf
 	$(PYTHON) tools/fw_report.py size $(FW)/learn
 	$(PYTHON) tools/fw_report.py stack $(FW)/learn ctrl_learn_step
 
+# ---- three links: the same sources with RLARM_JOINTS=3 ---------------------------
+#   make firmware-3link  build/fw/{f32,i16}-3link/rlarm_fw.elf from EXPORT_TABLES3 (the
+#                        three-link run of build/rlarm3; trained first if missing)
+#   make pil-3link       each under qemu in closed loop with the three-link host arm
+#   make bench-fw-3link  instructions/step, flash, RAM and stack of both
+EXPORT_TABLES3 ?= runs/case2-3link-s1/tables.bin
+FW3_VARIANTS   := f32-3link i16-3link
+FW3_DEFS       := -DRLARM_JOINTS=3 -DRLARM_CMAC_CAPACITY=262144u
+FW_EXPORT_f32-3link := --format f32 --functions mu
+FW_EXPORT_i16-3link := --format i16 --functions mu
+$(foreach v,$(FW3_VARIANTS),$(eval $(call fw_export_rule,$(FW)/$(v),$(EXPORT_TABLES3),$(FW_EXPORT_$(v)))))
+$(foreach v,$(FW3_VARIANTS),$(eval $(call fw_image_rule,$(v),$(FW)/$(v),$(FW3_DEFS))))
+FW3_ELFS := $(foreach v,$(FW3_VARIANTS),$(FW)/$(v)/rlarm_fw.elf)
+
+runs/case2-3link-s1/tables.bin:
+	$(MAKE) train CASE=case2-3link SEED=1
+
+.PHONY: firmware-3link pil-3link bench-fw-3link
+firmware-3link: $(FW3_ELFS)
+	@for v in $(FW3_VARIANTS); do \
+	    echo "== $(FW)/$$v/rlarm_fw.elf (three links, tables $${v%-3link}, mu)"; \
+	    $(ARM_SIZE) -A $(FW)/$$v/rlarm_fw.elf | awk '$$1 ~ /^\.(text|ARM.exidx|data|bss|stack)$$/'; \
+	    $(PYTHON) tools/fw_report.py size $(FW)/$$v; \
+	    $(PYTHON) tools/fw_report.py stack $(FW)/$$v ctrl_step; \
+	done
+
+pil-3link: $(BUILD)/rlarm3 $(FW3_ELFS)
+	@if ! command -v $(QEMU_ARM) >/dev/null 2>&1; then \
+	    echo "pil-3link: SKIPPED: $(QEMU_ARM) not found (sh tools/deps.sh pil installs it)"; exit 0; fi; \
+	for v in $(FW3_VARIANTS); do \
+	    ./$(BUILD)/rlarm3 pil --tables $(EXPORT_TABLES3) --format $${v%-3link} \
+	        --firmware $(FW)/$$v/rlarm_fw.elf --qemu $(QEMU_ARM) $(PIL_ARGS) || exit 1; \
+	done
+
+bench-fw-3link: $(FW3_ELFS) | deps-pil
+	@for v in $(FW3_VARIANTS); do \
+	    $(PYTHON) tools/fw_report.py bench $(FW)/$$v --qemu $(QEMU_ARM) --steps $(BENCH_STEPS) \
+	        --format $${v%-3link} || exit 1; \
+	done
+
 # ---- RISC-V: the same freestanding sources, compile and link only ----------------
 $(FW)/rv/obj/%.o: %.c $(FW)/f32/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
 	@mkdir -p $(dir $@)

@@ -3,7 +3,8 @@
 
     rlarm_export.py TABLES.bin -o rlarm_tables_gen.h [--format f32|i16] [--functions mu|mu,v|all]
 
-The header holds const arrays (flash) of the chosen functions (mu1, mu2 always; V
+The header holds const arrays (flash) of the chosen functions (mu1, mu2 always, and
+mu3 for tables of three joints; V
 for monitoring; sigma too with "all", which on-line learning needs), one
 ctrl_tables_t descriptor `rlarm_tables` pointing at them (include/rlarm_ctrl.h),
 and the CMAC layout, the source file's CRC-32 and the training run's seed and
@@ -31,12 +32,14 @@ import zlib
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rlarm_tables import FUNC_NAMES, Tables, TablesError  # noqa: E402
+from rlarm_tables import Tables, TablesError, func_names  # noqa: E402
 
 TOOL_VERSION = "1.0"
 CTRL_TABLES_VERSION = 1
 I16_MAX = 32767
-FUNC_SETS = {"mu": ("mu1", "mu2"), "mu,v": ("V", "mu1", "mu2"), "all": FUNC_NAMES}
+# --functions: the functions exported, for an arm of J joints
+FUNC_SETS = {"mu": lambda j: func_names(j)[1:1 + j], "mu,v": lambda j: func_names(j)[:1 + j],
+             "all": func_names}
 C_FUNC = {"V": "RLARM_F_V", "mu1": "RLARM_F_MU(0)", "mu2": "RLARM_F_MU(1)",
           "sigma1": "RLARM_F_SIGMA(0)", "sigma2": "RLARM_F_SIGMA(1)"}
 
@@ -80,8 +83,6 @@ def array_lines(values, fmt, per_line):
 
 
 def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
-    if t.joints != 2:
-        raise ValueError("the exporter names mu1, mu2: joints must be 2, is %d" % t.joints)
     if not re.fullmatch(r"[A-Z_][A-Z0-9_]*", guard):
         raise ValueError("bad include guard %r" % guard)
     if not np.all(np.isfinite(t.w)):
@@ -160,7 +161,8 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     ptr_f32 = {}
     ptr_i16 = {}
     scales = {}
-    fidx = {n: i for i, n in enumerate(FUNC_NAMES)}
+    names = func_names(t.joints)
+    fidx = {n: i for i, n in enumerate(names)}
     for name in funcs:
         col = t.w[:, fidx[name]]
         cname = "rlarm_tables_%s" % name.lower()
@@ -187,9 +189,9 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     w("    .size = RLARM_TABLES_SIZE,")
     w("    .hashed = RLARM_TABLES_HASHED,")
     w("    .format = RLARM_TABLES_FORMAT,")
-    w("    .f32 = {%s}," % ", ".join(ptr_f32.get(n, "NULL") for n in FUNC_NAMES))
-    w("    .i16 = {%s}," % ", ".join(ptr_i16.get(n, "NULL") for n in FUNC_NAMES))
-    w("    .scale = {%s}," % ", ".join(c_float(scales[n]) if n in scales else "0.0f" for n in FUNC_NAMES))
+    w("    .f32 = {%s}," % ", ".join(ptr_f32.get(n, "NULL") for n in names))
+    w("    .i16 = {%s}," % ", ".join(ptr_i16.get(n, "NULL") for n in names))
+    w("    .scale = {%s}," % ", ".join(c_float(scales[n]) if n in scales else "0.0f" for n in names))
     w("};")
     w("")
     w("#endif /* %s */" % guard)
@@ -202,7 +204,8 @@ def main(argv=None):
     ap.add_argument("-o", "--out", required=True, help="header to write")
     ap.add_argument("--format", choices=("f32", "i16"), default="f32")
     ap.add_argument("--functions", choices=sorted(FUNC_SETS), default="mu,v",
-                    help="mu: mu1, mu2; mu,v: and V (monitoring); all: and sigma (on-line learning)")
+                    help="mu: mu1, mu2 (three joints: mu3 too); mu,v: and V (monitoring); "
+                    "all: and sigma (on-line learning)")
     ap.add_argument("--source-name", help="source path to print in the banner (default: as given)")
     a = ap.parse_args(argv)
     try:
@@ -212,14 +215,15 @@ def main(argv=None):
     if t.kind != "tables":
         raise SystemExit("rlarm_export: %s is a %s, not a tables file" % (a.tables, t.kind))
     try:
-        text = generate(t, a.source_name or a.tables, a.format, FUNC_SETS[a.functions])
+        funcs = FUNC_SETS[a.functions](t.joints)
+        text = generate(t, a.source_name or a.tables, a.format, funcs)
     except ValueError as e:
         raise SystemExit("rlarm_export: %s" % e)
     tmp = a.out + ".tmp"
     with open(tmp, "w") as fh:
         fh.write(text)
     os.replace(tmp, a.out)
-    nbytes = t.size * len(FUNC_SETS[a.functions]) * (4 if a.format == "f32" else 2)
+    nbytes = t.size * len(funcs) * (4 if a.format == "f32" else 2)
     print("rlarm_export: %s -> %s (%s, %s, %d cells, %d bytes of tables)"
           % (a.tables, a.out, a.format, a.functions, t.size, nbytes))
 

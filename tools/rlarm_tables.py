@@ -25,7 +25,13 @@ MAGIC = b"RLARMTB\0"
 VERSION = 1
 KINDS = {0: "tables", 1: "checkpoint"}
 MODELS = {0: "paper", 1: "rigid"}
-FUNC_NAMES = ("V", "mu1", "mu2", "sigma1", "sigma2")
+
+
+def func_names(joints=2):
+    """A cell's functions in the trainer's order: V, mu1..muJ, sigma1..sigmaJ."""
+    return (("V",) + tuple("mu%d" % j for j in range(1, joints + 1)) +
+            tuple("sigma%d" % j for j in range(1, joints + 1)))
+
 
 FNV_OFFSET = 2166136261
 FNV_PRIME = 16777619
@@ -228,7 +234,7 @@ def main(argv=None):
           % (t.alpha, t.beta, t.lambda_, t.gamma, t.sigma_min, t.sigma_max, t.mu_max, t.crc))
     for s in a.at:
         x = np.array([float(v) for v in s.split(",")])
-        print(s, " ".join("%s=%.6g" % kv for kv in zip(FUNC_NAMES, t.read(x))))
+        print(s, " ".join("%s=%.6g" % kv for kv in zip(func_names(t.joints), t.read(x))))
 
 
 if __name__ == "__main__":
