@@ -138,7 +138,7 @@ pil-3link: $(BUILD)/rlarm3 $(FW3_ELFS)
 bench-fw-3link: $(FW3_ELFS) | deps-pil
 	@for v in $(FW3_VARIANTS); do \
 	    $(PYTHON) tools/fw_report.py bench $(FW)/$$v --qemu $(QEMU_ARM) --steps $(BENCH_STEPS) \
-	        --format $${v%-3link} || exit 1; \
+	        --format $${v%-3link} --report-only || exit 1; \
 	done
 
 # ---- RISC-V: the same freestanding sources, compile and link only ----------------

@@ -191,8 +191,8 @@ def cmd_bench(a):
     if z["ram"] > TARGET_RAM:
         bad.append("RAM %d > %d" % (z["ram"], TARGET_RAM))
     for b in bad:
-        print("%s: TARGET MISSED: %s" % (a.format, b))
-    return 1 if bad else 0
+        print("%s: %s: %s" % (a.format, "not a target here" if a.report_only else "TARGET MISSED", b))
+    return 1 if bad and not a.report_only else 0
 
 
 def main():
@@ -208,6 +208,8 @@ def main():
     p.add_argument("--qemu", default="qemu-system-arm")
     p.add_argument("--steps", type=int, default=200)
     p.add_argument("--format", default="f32")
+    p.add_argument("--report-only", action="store_true",
+                   help="measure only: the targets are the two-link Case 2 image's")
     a = ap.parse_args()
     if a.cmd == "size":
         cmd_size(a)
