@@ -186,18 +186,12 @@ START_TEST(test_training_improves)
     ck_assert_int_eq(preset_get("case2", &s, 0, &p), -1); /* a 2-joint preset */
     ck_assert_int_eq(preset_get(PRESET_3LINK, &s, 0, &p), 0);
     ck_assert_int_eq(trainer_init(&t, &s, &p, w, 1, 1), AGENT_OK);
-    train_stats_t first, last;
+    train_stats_t first, middle, last;
     memset(&first, 0, sizeof first);
+    memset(&middle, 0, sizeof middle);
     memset(&last, 0, sizeof last);
-    for (int c = 0; c < 20; c++) {
-        train_stats_t *st = c < 5 ? &first : &last;
-        if (c >= 5 && c < 15) {
-            train_stats_t ignored;
-            memset(&ignored, 0, sizeof ignored);
-            st = &ignored;
-        }
-        trainer_cycle(&t, 5000u, st);
-    }
+    for (int c = 0; c < 20; c++)
+        trainer_cycle(&t, 5000u, c < 5 ? &first : c < 15 ? &middle : &last);
     /* cycles 16-20 against 1-5 (seed 1 measured: successes 428 against 282,
      * steps 130 k against 108 k) */
     ck_assert_uint_gt(last.successes, first.successes * 13u / 10u);
