@@ -22,6 +22,13 @@
 #define PAPER_L3 0.05
 #define PAPER_G 9.81
 
+/* d's link count, bounded by the arrays (nlink_prepare gives 1..NLINK_MAX): every
+ * loop below stays inside them whatever d holds. */
+static int links_of(const nlink_dyn_t *d)
+{
+    return d->n >= 0 && d->n <= NLINK_MAX ? d->n : 0;
+}
+
 /* A uniform rod of mass m and length l as link k. */
 static void uniform_link(nlink_arm_t *a, int k, double l, double m)
 {
@@ -68,13 +75,17 @@ void nlink_three_arm(nlink_arm_t *a)
 static void moments(const nlink_arm_t *a, double mass[NLINK_MAX], double first[NLINK_MAX],
                     double second[NLINK_MAX])
 {
-    for (int k = 0; k < a->n; k++) {
+    for (int k = 0; k < NLINK_MAX; k++)
+        mass[k] = first[k] = second[k] = 0.0;
+    for (int k = 0; k < a->n && k < NLINK_MAX; k++) {
         mass[k] = a->m[k];
         first[k] = a->m[k] * a->com[k];
         second[k] = a->inertia[k] + a->m[k] * a->com[k] * a->com[k];
     }
-    for (int p = 0; p < a->n_points; p++) {
+    for (int p = 0; p < a->n_points && p < NLINK_MAX_POINTS; p++) {
         const nlink_point_t *q = &a->pt[p];
+        if (q->link < 0 || q->link >= NLINK_MAX)
+            continue; /* refused by nlink_check */
         mass[q->link] += q->m;
         first[q->link] += q->m * q->s;
         second[q->link] += q->m * q->s * q->s;
@@ -105,13 +116,15 @@ int nlink_check(const nlink_arm_t *a)
 void nlink_prepare(const nlink_arm_t *a, nlink_dyn_t *d)
 {
     double mass[NLINK_MAX], first[NLINK_MAX], second[NLINK_MAX], out[NLINK_MAX + 1];
+    /* a is nlink_check'ed; the bound keeps every index inside the arrays regardless */
+    const int n = a->n >= 1 && a->n <= NLINK_MAX ? a->n : 0;
     moments(a, mass, first, second);
     memset(d, 0, sizeof *d);
-    d->n = a->n;
-    out[a->n] = 0.0; /* mass beyond link k */
-    for (int k = a->n - 1; k >= 0; k--)
+    d->n = n;
+    out[n] = 0.0; /* mass beyond link k */
+    for (int k = n - 1; k >= 0; k--)
         out[k] = out[k + 1] + mass[k];
-    for (int k = 0; k < a->n; k++) {
+    for (int k = 0; k < n; k++) {
         const double gk = first[k] + a->l[k] * out[k + 1];
         d->l[k] = a->l[k];
         d->gg[k] = a->g * gk;
@@ -126,7 +139,7 @@ void nlink_abs(const nlink_dyn_t *d, const nlink_state_t *s, double phi[NLINK_MA
 {
     phi[0] = s->th[0];
     phid[0] = s->thd[0];
-    for (int k = 1; k < d->n; k++) {
+    for (int k = 1; k < links_of(d); k++) {
         phi[k] = phi[k - 1] - s->th[k];
         phid[k] = phid[k - 1] - s->thd[k];
     }
@@ -136,7 +149,7 @@ void nlink_points_sc(const nlink_dyn_t *d, const double sphi[NLINK_MAX],
                      const double cphi[NLINK_MAX], double p[NLINK_MAX + 1][2])
 {
     p[0][0] = p[0][1] = 0.0;
-    for (int k = 0; k < d->n; k++) {
+    for (int k = 0; k < links_of(d); k++) {
         p[k + 1][0] = p[k][0] + d->l[k] * sphi[k];
         p[k + 1][1] = p[k][1] - d->l[k] * cphi[k];
     }
@@ -145,7 +158,7 @@ void nlink_points_sc(const nlink_dyn_t *d, const double sphi[NLINK_MAX],
 void nlink_fk(const nlink_dyn_t *d, const double th[NLINK_MAX], double p[NLINK_MAX + 1][2])
 {
     double phi = 0.0, sphi[NLINK_MAX], cphi[NLINK_MAX];
-    for (int k = 0; k < d->n; k++) {
+    for (int k = 0; k < links_of(d); k++) {
         phi = k == 0 ? th[0] : phi - th[k];
         trig_sincos(phi, &sphi[k], &cphi[k]);
     }
@@ -156,9 +169,9 @@ double nlink_energy(const nlink_dyn_t *d, const nlink_state_t *s)
 {
     double phi[NLINK_MAX], phid[NLINK_MAX], e = 0.0;
     nlink_abs(d, s, phi, phid);
-    for (int i = 0; i < d->n; i++) {
+    for (int i = 0; i < links_of(d); i++) {
         e -= d->gg[i] * cos(phi[i]);
-        for (int j = 0; j < d->n; j++)
+        for (int j = 0; j < links_of(d); j++)
             e += 0.5 * d->c[i][j] * cos(phi[i] - phi[j]) * phid[i] * phid[j];
     }
     return e;
@@ -167,7 +180,7 @@ double nlink_energy(const nlink_dyn_t *d, const nlink_state_t *s)
 void nlink_accel(const nlink_dyn_t *d, const nlink_state_t *s, const double tau[NLINK_MAX],
                  double acc[NLINK_MAX])
 {
-    const int n = d->n;
+    const int n = links_of(d);
     double phi[NLINK_MAX], phid[NLINK_MAX], sp[NLINK_MAX], cp[NLINK_MAX];
     double h[NLINK_MAX][NLINK_MAX], b[NLINK_MAX];
     nlink_abs(d, s, phi, phid);
@@ -199,7 +212,7 @@ void nlink_accel(const nlink_dyn_t *d, const nlink_state_t *s, const double tau[
             h[i][j] = v / h[j][j];
         }
     }
-    double y[NLINK_MAX], x[NLINK_MAX] = {0.0};
+    double y[NLINK_MAX] = {0.0}, x[NLINK_MAX] = {0.0};
     for (int i = 0; i < n; i++) {
         double v = b[i];
         for (int k = 0; k < i; k++)
@@ -220,7 +233,7 @@ void nlink_accel(const nlink_dyn_t *d, const nlink_state_t *s, const double tau[
 
 void nlink_rk4(const nlink_dyn_t *d, nlink_state_t *s, const double tau[NLINK_MAX], double h)
 {
-    const int n = d->n;
+    const int n = links_of(d);
     double k1[NLINK_MAX], k2[NLINK_MAX], k3[NLINK_MAX], k4[NLINK_MAX];
     nlink_state_t x2 = *s, x3 = *s, x4 = *s;
     const double hh = 0.5 * h;
