@@ -25,8 +25,19 @@ import zlib
 
 import numpy as np
 
-with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "tables_format.json")) as _fh:
-    FORMAT = json.load(_fh)
+
+def _load_format(joints):
+    """The tables layout of the trainer build for `joints` joints, as its `rlarm
+    tables-format` printed it: tools/tables_format.json (build/rlarm, two joints),
+    tools/tables_format3.json (build/rlarm3). The per-input fields (lo, width, q)
+    and the functions grow with the joints, so each build has its own."""
+    fn = "tables_format.json" if joints == 2 else "tables_format%d.json" % joints
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), fn)) as fh:
+        return json.load(fh)
+
+
+FORMATS = {j: _load_format(j) for j in (2, 3)}
+FORMAT = FORMATS[2]  # the two-joint build's, the default of the writers below
 MAGIC = FORMAT["magic"].encode("ascii") + b"\0"
 VERSION = FORMAT["version"]
 KINDS = dict(enumerate(FORMAT["kinds"]))
@@ -38,6 +49,12 @@ _CODE = {"u32": "I", "u64": "Q", "f32": "f"}        # struct's codes
 _DTYPE = {"u32": "<u4", "u64": "<u8", "f32": "<f4"}  # numpy's
 # header fields whose Python name differs (a keyword, or the paper's letters)
 _ATTR = {"lambda": "lambda_", "k": "K", "funcs": "F"}
+
+
+def func_names(joints=JOINTS):
+    """A cell's functions in the trainer's order: V, mu1..muJ, sigma1..sigmaJ."""
+    return tuple(FORMATS[joints]["functions"])
+
 
 FNV_OFFSET = 2166136261
 FNV_PRIME = 16777619
@@ -87,8 +104,16 @@ class Tables:
             if len(data) < n:
                 raise TablesError("%s: truncated: %d bytes, %s needs %d" % (name, len(data), what, n))
 
-        need(HEADER_BYTES, "the header")
-        h = unpack_header(data)
+        # the fields up to the joint count stand where they stand in every build
+        jf = next(f for f in FORMAT["fields"] if f["name"] == "joints")
+        need(jf["offset"] + 4, "the header")
+        joints = struct.unpack_from("<I", data, jf["offset"])[0]
+        if joints not in FORMATS:
+            raise TablesError("%s: %d joints, this reader knows %s" % (
+                name, joints, ", ".join(str(j) for j in sorted(FORMATS))))
+        fmt = FORMATS[joints]
+        need(fmt["header_bytes"], "the header")
+        h = unpack_header(data, fmt)
         if h["magic"] != MAGIC:
             raise TablesError("%s: bad magic %r, expected %r: not an rlarm tables file"
                               % (name, h["magic"], MAGIC))
@@ -99,14 +124,12 @@ class Tables:
                               % (name, version, VERSION))
         if kind not in KINDS:
             raise TablesError("%s: kind %d is not 0 (tables) or 1 (checkpoint)" % (name, kind))
-        if joints != JOINTS:
-            raise TablesError("%s: %d joints, this format has %d" % (name, joints, JOINTS))
         if F != 1 + 2 * joints:
             raise TablesError("%s: %d functions per cell, expected 1 + 2 * %d" % (name, F, joints))
         if not 1 <= K <= 64:
             raise TablesError("%s: K = %d not in 1..64" % (name, K))
         N = 2 * joints
-        total = HEADER_BYTES + 4 * size * F + 4
+        total = fmt["header_bytes"] + 4 * size * F + 4
         if len(data) != total:
             raise TablesError("%s: %d bytes, a file of %d cells x %d functions has %d"
                               % (name, len(data), size, F, total))
@@ -118,7 +141,7 @@ class Tables:
         lo, width = h["lo"], h["width"]
         q = h["q"].astype(np.int64)
         preset = h["preset"].split(b"\0", 1)[0].decode("ascii", "replace")
-        w = np.frombuffer(data, "<f4", size * F, HEADER_BYTES).astype(np.float32).reshape(size, F)
+        w = np.frombuffer(data, "<f4", size * F, fmt["header_bytes"]).astype(np.float32).reshape(size, F)
 
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(width)) and np.all(width > 0)):
             raise TablesError("%s: lo must be finite and width finite and > 0" % name)
@@ -179,11 +202,11 @@ class Tables:
                    "hashed" if self.hashed else "direct", self.cycles))
 
 
-def unpack_header(data):
-    """The header fields of data (FORMAT's list) by name: numbers (numpy arrays
+def unpack_header(data, fmt=FORMAT):
+    """The header fields of data (fmt's list) by name: numbers (numpy arrays
     for fields of several), bytes for chr fields."""
     h = {}
-    for f in FORMAT["fields"]:
+    for f in fmt["fields"]:
         n, off = f["count"], f["offset"]
         if f["type"] == "chr":
             h[f["name"]] = bytes(data[off:off + n])
@@ -250,7 +273,7 @@ def main(argv=None):
           % (t.alpha, t.beta, t.lambda_, t.gamma, t.sigma_min, t.sigma_max, t.mu_max, t.crc))
     for s in a.at:
         x = np.array([float(v) for v in s.split(",")])
-        print(s, " ".join("%s=%.6g" % kv for kv in zip(FUNC_NAMES, t.read(x))))
+        print(s, " ".join("%s=%.6g" % kv for kv in zip(func_names(t.joints), t.read(x))))
 
 
 if __name__ == "__main__":

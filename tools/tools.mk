@@ -4,11 +4,12 @@
 #                       last `make train` (runs/last), of runs/case1-s1 (the paper's Case 1
 #                       figures 4-7) and runs/case2-s1 (Case 2, figures 8-21), training
 #                       either first if it is missing; the Case 1 / Case 2 overlay; the
-#                       table-size study if it exists
+#                       three-link run runs/case2-3link-s1 (learning curve and workspace
+#                       motions; trained first if missing); the table-size study if it exists
 #   make summary        the Markdown summary of every run under runs/ beside the paper
 #   make readme-figures the main figures copied into tools/readme/ (for the README)
 #   make check-py       the Python tools' tests (part of `make check`)
-#   make check-format   tools/tables_format.json is `rlarm tables-format` (part of `make check`)
+#   make check-format   tools/tables_format{,3}.json are `rlarm{,3} tables-format` (part of `make check`)
 #
 # Variables: FIG_DIR (runs/figures), FIG_FORMAT (png|svg), FIG_SCENARIO (the scenario
 # file the runs used, if not the default), FIG_RUNS (more runs to draw, besides runs/last).
@@ -34,18 +35,18 @@ figures: deps-figures $(BUILD)/rlarm
 	    $(MAKE) --no-print-directory train || exit 1; \
 	fi; \
 	last=$$(readlink runs/last); \
-	for c in case1 case2; do \
+	for c in case1 case2 case2-3link; do \
 	    if [ ! -e runs/$$c-s1/tables.bin ]; then \
-	        echo "figures: no runs/$$c-s1 (the paper's $$c figures and the overlay): training it first, make train CASE=$$c SEED=1"; \
+	        echo "figures: no runs/$$c-s1 (the $$c figures; case1, case2: the overlay too): training it first, make train CASE=$$c SEED=1"; \
 	        $(MAKE) --no-print-directory train CASE=$$c SEED=1 || exit 1; \
 	    fi; \
 	done; \
 	if [ -n "$$last" ] && [ "$$(readlink runs/last)" != "$$last" ]; then \
 	    ln -sfn "$$last" runs/last && echo "figures: runs/last points at $$last again"; \
 	fi; \
-	compare=$$(for d in runs/case*-s*; do [ -f $$d/log.csv ] && echo $$d; done); \
+	compare=$$(for d in runs/case1-s* runs/case2-s*; do [ -f $$d/log.csv ] && echo $$d; done); \
 	$(PYTHON) tools/figures.py --run runs/last --run runs/case1-s1 --run runs/case2-s1 \
-	    $(foreach r,$(FIG_RUNS),--run $(r)) \
+	    --run runs/case2-3link-s1 $(foreach r,$(FIG_RUNS),--run $(r)) \
 	    --compare $$compare --tablesize $(FIG_TABLESIZE) --out $(FIG_DIR) \
 	    --format $(FIG_FORMAT) --rlarm $(BUILD)/rlarm $(if $(FIG_SCENARIO),--scenario $(FIG_SCENARIO))
 
@@ -68,11 +69,15 @@ check-py: deps-check $(BUILD)/rlarm
 	@[ -n "$(PYTHON)" ] || { echo "check-py: no python3 with numpy (apt-get install python3-numpy)" >&2; exit 1; }
 	RLARM=$(abspath $(BUILD)/rlarm) $(PYTHON) -m pytest -q -p no:cacheprovider tools/tests
 
-# The Python reader takes the tables layout from tools/tables_format.json: it must be
-# what this build's TBL_HEADER_FIELDS says (regenerate: build/rlarm tables-format > it).
-check-format: $(BUILD)/rlarm
-	@./$(BUILD)/rlarm tables-format | cmp -s - tools/tables_format.json || { \
-	    echo "check-format: tools/tables_format.json is not \`$(BUILD)/rlarm tables-format\`: regenerate it" >&2; exit 1; }
-	@echo "check-format: tools/tables_format.json is the build's layout"
+# The Python reader takes the tables layout from tools/tables_format.json (two joints)
+# and tools/tables_format3.json (three): each must be what its build's
+# TBL_HEADER_FIELDS says (regenerate: build/rlarm tables-format > tools/tables_format.json,
+# build/rlarm3 tables-format > tools/tables_format3.json).
+check-format: $(BUILD)/rlarm $(BUILD)/rlarm3
+	@for b in rlarm:tables_format rlarm3:tables_format3; do \
+	    ./$(BUILD)/$${b%%:*} tables-format | cmp -s - tools/$${b#*:}.json || { \
+	        echo "check-format: tools/$${b#*:}.json is not \`$(BUILD)/$${b%%:*} tables-format\`: regenerate it" >&2; exit 1; }; \
+	done
+	@echo "check-format: tools/tables_format.json and tables_format3.json are the builds' layouts"
 
 CHECK_EXTRA += check-py check-format

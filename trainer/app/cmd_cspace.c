@@ -20,7 +20,12 @@ static const cli_opt_t cspace_opts[] = {
 
 const cli_cmd_t cli_cspace = {
     CMD, "print the configuration-space map as CSV",
+#if RLARM_JOINTS == 2
     "Prints i1,i2,theta1,theta2,label for the 240 x 240 grid over the joint box\n"
+#else
+    "Prints i1,i2,i3,theta1,theta2,theta3,label for the 100 x 100 x 100 grid over the\n"
+    "joint box\n"
+#endif
     "(label 0 blocked, 1 free but trapped, 2 free and reachable).",
     cspace_opts, sizeof cspace_opts / sizeof cspace_opts[0], cmd_cspace};
 
@@ -36,12 +41,20 @@ int cmd_cspace(int argc, char **argv)
     if (scn_open(&scn, o.scenario, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
     cspace_build(&map, &scn);
-    puts("i1,i2,theta1,theta2,label");
-    for (int a = 0; a < CSPACE_N; a++)
-        for (int b = 0; b < CSPACE_N; b++)
-            printf("%d,%d,%.6f,%.6f,%d\n", a, b,
-                   map.th_min[0] + (map.th_max[0] - map.th_min[0]) * (a + 0.5) / CSPACE_N,
-                   map.th_min[1] + (map.th_max[1] - map.th_min[1]) * (b + 0.5) / CSPACE_N,
-                   map.cell[a][b]);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        printf("i%d,", j + 1);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        printf("theta%d,", j + 1);
+    puts("label");
+    for (int c = 0; c < CSPACE_CELLS; c++) {
+        int i[RLARM_JOINTS];
+        for (int j = RLARM_JOINTS - 1, r = c; j >= 0; j--, r /= CSPACE_N)
+            i[j] = r % CSPACE_N;
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            printf("%d,", i[j]);
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            printf("%.6f,", map.th_min[j] + (map.th_max[j] - map.th_min[j]) * (i[j] + 0.5) / CSPACE_N);
+        printf("%d\n", map.cell[c]);
+    }
     return 0;
 }

@@ -6,7 +6,8 @@
  * quantized by ctrl_quantize_i16 exactly as tools/rlarm_export.py does. With
  * --firmware, qemu (--machine: mps2-an386, netduinoplus2, virt) runs the image, its UART on qemu's
  * stdio (our pipes); every control step the host sends the state as the hex of
- * its float bits ("S x0 x1 x2 x3"), the firmware answers "T tau0 tau1 flags",
+ * its float bits ("S x0 x1 x2 x3", two more words per further joint), the firmware
+ * answers "T tau0 tau1 flags" (a torque word per joint, then the flags),
  * the host integrates. Start by start, outcome, steps and every torque's bits must
  * equal the host reference's; any difference fails the command (exit 1).
  */
@@ -37,7 +38,7 @@ static eval_result_t host_res[EVAL_MAX_STARTS];
 /* The host policy: ctrl_step, every torque's bits recorded (or compared). */
 typedef struct {
     ctrl_instance_t ctrl;  /* the host controller */
-    uint32_t *rec;         /* 3 words per step: tau0, tau1 bits, flags */
+    uint32_t *rec;         /* PIL_WORDS words per step: the torques' bits, flags */
     int max_steps;         /* room per start */
     int start;             /* current start */
     int step;              /* current step */
@@ -46,32 +47,33 @@ typedef struct {
     long steps_checked;    /* steps compared */
 } pil_ctx_t;
 
-static int host_policy(void *vctx, const arm_state_t *s, double tau[2], double *v)
+static int host_policy(void *vctx, const arm_state_t *s, double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
     float x[RLARM_INPUTS], t[RLARM_JOINTS];
     trainer_input(s, x);
     const uint32_t flags = ctrl_step(&c->ctrl, x, t);
     if (c->step < c->max_steps) {
-        uint32_t *r = c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) * 3u;
-        r[0] = pil_f2u(t[0]);
-        r[1] = pil_f2u(t[1]);
-        r[2] = flags;
+        uint32_t *r = c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) *
+                                   (size_t)PIL_WORDS;
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            r[j] = pil_f2u(t[j]);
+        r[RLARM_JOINTS] = flags;
     }
     c->step++;
-    tau[0] = t[0];
-    tau[1] = t[1];
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        tau[j] = t[j];
     if (v)
         *v = 0.0;
     return 0;
 }
 
-static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v)
+static int pil_policy(void *vctx, const arm_state_t *s, double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
     float x[RLARM_INPUTS];
     char line[128];
-    uint32_t tf[3];
+    uint32_t tf[PIL_WORDS];
     trainer_input(s, x);
     const int rc = pil_link_step(&c->link, x, tf, line, sizeof line);
     if (rc == PIL_E_SILENT)
@@ -81,21 +83,21 @@ static int pil_policy(void *vctx, const arm_state_t *s, double tau[2], double *v
                         pil_strerror(rc), line);
     if (c->step < c->max_steps) {
         const uint32_t *r =
-            c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) * 3u;
+            c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) *
+                         (size_t)PIL_WORDS;
         c->steps_checked++;
-        if (r[0] != tf[0] || r[1] != tf[1] || r[2] != tf[2]) {
-            if (c->mismatches < 5)
-                fprintf(stderr,
-                        "rlarm pil: start %d step %d: host %08x %08x flags %x, firmware %08x "
-                        "%08x flags %x\n",
-                        c->start, c->step, (unsigned)r[0], (unsigned)r[1], (unsigned)r[2],
-                        (unsigned)tf[0], (unsigned)tf[1], (unsigned)tf[2]);
+        if (memcmp(r, tf, sizeof tf) != 0) {
+            if (c->mismatches < 5) {
+                char where[64];
+                snprintf(where, sizeof where, "start %d step %d", c->start, c->step);
+                pil_mismatch_print(CMD, where, r, tf);
+            }
             c->mismatches++;
         }
     }
     c->step++;
-    tau[0] = pil_u2f(tf[0]);
-    tau[1] = pil_u2f(tf[1]);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        tau[j] = pil_u2f(tf[j]);
     if (v)
         *v = 0.0;
     return 0;
@@ -145,7 +147,7 @@ const cli_cmd_t cli_pil = {
     "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with the tables in\n"
     "float32 or int16 from the fixed start set, on the host. With --firmware, also runs\n"
     "ELF under qemu (-M --machine) in closed loop and requires the same outcome, steps\n"
-    "and torque bits at every start. --csv's flash_bytes: the mu1 and mu2 tables.\n"
+    "and torque bits at every start. --csv's flash_bytes: the mu tables, one per joint.\n"
     "--learn N runs ctrl_learn_step over N trials instead (rlarm_ctrl.h), from random\n"
     "starts, printing the outcomes per 100 trials; with --firmware (a learn image) every\n"
     "torque and the final weights must equal the host's.",
@@ -202,7 +204,7 @@ int cmd_pil(int argc, char **argv)
                          ctrl_status_name(rc));
 
     ctx.max_steps = scn->max_steps;
-    ctx.rec = calloc((size_t)n * (size_t)scn->max_steps * 3u, sizeof *ctx.rec);
+    ctx.rec = calloc((size_t)n * (size_t)scn->max_steps * (size_t)PIL_WORDS, sizeof *ctx.rec);
     if (!ctx.rec)
         return cli_fail(CMD, 1, "out of memory");
 
@@ -223,7 +225,7 @@ int cmd_pil(int argc, char **argv)
     eval_tally_t hc;
     eval_tally(starts, host_res, n, 0, &hc);
     if (csv) {
-        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * 2u * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
+        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * (unsigned)RLARM_JOINTS * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
                format, hc.success, hc.collision, hc.timeout, n);
         free(ctx.rec);
         return 0;

@@ -24,11 +24,26 @@
 #define SIM_MAX_ANGLE 1e3   /* rad */
 #define SIM_MAX_RATE 1e4    /* rad/s */
 
+/* The value names of --state and --torque for this build's joints. */
+#if RLARM_JOINTS == 2
+#define SIM_STATE_NAMES "TH1,TH1DOT,TH2,TH2DOT"
+#define SIM_TORQUE_NAMES "T1,T2"
+#define SIM_MODEL_HELP "dynamics: paper (eqs. 16-17, gravity sign fixed) or rigid (default paper)"
+#define SIM_COLUMNS "theta1,theta1dot,theta2,theta2dot"
+#elif RLARM_JOINTS == 3
+#define SIM_STATE_NAMES "TH1,TH1DOT,TH2,TH2DOT,TH3,TH3DOT"
+#define SIM_TORQUE_NAMES "T1,T2,T3"
+#define SIM_MODEL_HELP "dynamics: rigid, the three-link arm's only model (default rigid)"
+#define SIM_COLUMNS "theta1,theta1dot,theta2,theta2dot,theta3,theta3dot"
+#else
+#error "no simulate options for this RLARM_JOINTS (2 or 3)"
+#endif
+
 /* Options as parsed. */
 typedef struct {
     int model;          /* --model: arm_model_t */
-    double state[4];    /* --state: th1, th1dot, th2, th2dot */
-    double torque[2];   /* --torque */
+    double state[2 * RLARM_JOINTS];   /* --state: th1, th1dot, th2, th2dot[, th3, th3dot] */
+    double torque[RLARM_JOINTS];      /* --torque */
     const char *file;   /* --torques, or NULL */
     long steps;         /* --steps */
     double dt, substep; /* --dt, --substep */
@@ -36,12 +51,11 @@ typedef struct {
 
 #define O(f) offsetof(sim_opts_t, f)
 static const cli_opt_t sim_opts[] = {
-    {"--model", CLI_ENUM, NULL, O(model), 0, 0, 0, arm_model_name, NULL, 0,
-     "dynamics: paper (eqs. 16-17, gravity sign fixed) or rigid (default paper)"},
-    {"--state", CLI_DOUBLES, "TH1,TH1DOT,TH2,TH2DOT", O(state), -SIM_MAX_RATE, SIM_MAX_RATE, 4,
-     NULL, NULL, 1, "initial angles (rad, each within 1000) and rates (rad/s)"},
-    {"--torque", CLI_DOUBLES, "T1,T2", O(torque), -SIM_MAX_TORQUE, SIM_MAX_TORQUE, 2, NULL, NULL,
-     0, "constant torques for every step, Nm (this or --torques)"},
+    {"--model", CLI_ENUM, NULL, O(model), 0, 0, 0, arm_model_name, NULL, 0, SIM_MODEL_HELP},
+    {"--state", CLI_DOUBLES, SIM_STATE_NAMES, O(state), -SIM_MAX_RATE, SIM_MAX_RATE,
+     RLARM_INPUTS, NULL, NULL, 1, "initial angles (rad, each within 1000) and rates (rad/s)"},
+    {"--torque", CLI_DOUBLES, SIM_TORQUE_NAMES, O(torque), -SIM_MAX_TORQUE, SIM_MAX_TORQUE,
+     RLARM_JOINTS, NULL, NULL, 0, "constant torques for every step, Nm (this or --torques)"},
     {"--torques", CLI_STRING, "FILE", O(file), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "one 'tau1,tau2' line per control step, at least N lines (this or --torque)"},
     {"--steps", CLI_INT, "N", O(steps), 0, SIM_MAX_STEPS, 0, NULL, NULL, 1,
@@ -56,7 +70,7 @@ static const cli_opt_t sim_opts[] = {
 const cli_cmd_t cli_simulate = {
     SIM_CMD, "integrate the free arm and print CSV",
     "Integrates the free arm (RK4) for N control steps of dt with substeps of substep\n"
-    "and prints CSV on stdout: step,t,theta1,theta1dot,theta2,theta2dot,tip_x,tip_y for\n"
+    "and prints CSV on stdout: step,t," SIM_COLUMNS ",tip_x,tip_y for\n"
     "steps 0..N, every number as %.17g. Angles rad, rates rad/s, torques Nm, tip m.\n"
     "The arm is free: no obstacles, no joint limits, no destination, and no torque\n"
     "saturation (the given torques are applied as they are).",
@@ -66,9 +80,12 @@ const cli_cmd_t cli_simulate = {
 static int check_opts(const sim_opts_t *o, unsigned long given)
 {
     const double r = o->dt / o->substep;
-    if (fabs(o->state[0]) > SIM_MAX_ANGLE || fabs(o->state[2]) > SIM_MAX_ANGLE)
-        return cli_error(SIM_CMD, "--state: angles must be in [%g, %g] rad", -SIM_MAX_ANGLE,
-                         SIM_MAX_ANGLE);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        if (fabs(o->state[2 * j]) > SIM_MAX_ANGLE)
+            return cli_error(SIM_CMD, "--state: angles must be in [%g, %g] rad", -SIM_MAX_ANGLE,
+                             SIM_MAX_ANGLE);
+    if (RLARM_JOINTS > 2 && o->model != ARM_MODEL_RIGID)
+        return cli_error(SIM_CMD, "--model: the paper model has two links (allowed: rigid)");
     if (cli_given(&cli_simulate, given, "--torque") == (o->file != NULL))
         return cli_error(SIM_CMD, "give exactly one of --torque and --torques");
     if (o->substep > o->dt || fabs(r - floor(r + 0.5)) > 1e-9 || r > 1e6)
@@ -80,14 +97,17 @@ static int check_opts(const sim_opts_t *o, unsigned long given)
 }
 
 /* One "tau1,tau2" line (a trailing newline or CR allowed). */
-static int parse_torque_line(char *line, double tau[2])
+static int parse_torque_line(char *line, double tau[RLARM_JOINTS])
 {
     size_t n = strlen(line);
     while (n > 0 && (line[n - 1] == '\n' || line[n - 1] == '\r'))
         line[--n] = '\0';
-    if (numlist_parse(line, 2, 0, tau) != 0)
+    if (numlist_parse(line, RLARM_JOINTS, 0, tau) != 0)
         return -1;
-    return fabs(tau[0]) > SIM_MAX_TORQUE || fabs(tau[1]) > SIM_MAX_TORQUE ? -1 : 0;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        if (fabs(tau[j]) > SIM_MAX_TORQUE)
+            return -1;
+    return 0;
 }
 
 /* Reads n torque pairs from path into tau (2 n doubles). 0, 1 (I/O) or 2 (bad file). */
@@ -105,7 +125,7 @@ static int read_torques(const char *path, long n, double *tau)
             return cli_error(SIM_CMD, "--torques: %s:%ld: missing line: the file has %ld lines, "
                                       "--steps needs %ld", path, k + 1, k, n);
         }
-        if (parse_torque_line(buf, tau + 2 * k) != 0) {
+        if (parse_torque_line(buf, tau + RLARM_JOINTS * k) != 0) {
             fclose(fp);
             return cli_error(SIM_CMD, "--torques: %s:%ld: not 'tau1,tau2' with each in [%g, %g] Nm",
                              path, k + 1, -SIM_MAX_TORQUE, SIM_MAX_TORQUE);
@@ -115,30 +135,38 @@ static int read_torques(const char *path, long n, double *tau)
     return 0;
 }
 
-static void print_row(long step, double t, const arm_state_t *st)
+static void print_row(const scenario_t *s, long step, double t, const arm_state_t *st)
 {
-    double elbow[2], tip[2];
-    arm_fk(st->th, elbow, tip);
-    printf("%ld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", step, t, st->th[0], st->thd[0],
-           st->th[1], st->thd[1], tip[0], tip[1]);
+    double p[RLARM_JOINTS + 1][2];
+    arm_points(s, st->th, p);
+    printf("%ld,%.17g", step, t);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        printf(",%.17g,%.17g", st->th[j], st->thd[j]);
+    printf(",%.17g,%.17g\n", p[RLARM_JOINTS][0], p[RLARM_JOINTS][1]);
 }
 
 /* Integrates and prints; tau is 2 doubles per step, or NULL for the constant torque. */
 static int run(const sim_opts_t *o, const double *tau)
 {
     scenario_t scn;
-    arm_state_t st = {{o->state[0], o->state[2]}, {o->state[1], o->state[3]}};
+    arm_state_t st;
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        st.th[j] = o->state[2 * j];
+        st.thd[j] = o->state[2 * j + 1];
+    }
     rl_event_t ev;
     scn_default(&scn);
     scn.model = (arm_model_t)o->model;
     scn.dt = o->dt;
     scn.substep = o->substep;
     scn.torque_max = HUGE_VAL; /* no saturation: see the header comment */
-    printf("step,t,theta1,theta1dot,theta2,theta2dot,tip_x,tip_y\n");
-    print_row(0, 0.0, &st);
+    for (int j = 0; j < scn.links.n; j++)
+        scn.links.tau_max[j] = HUGE_VAL;
+    printf("step,t," SIM_COLUMNS ",tip_x,tip_y\n");
+    print_row(&scn, 0, 0.0, &st);
     for (long k = 0; k < o->steps; k++) {
-        arm_step(&scn, &st, tau != NULL ? tau + 2 * k : o->torque, 1, &ev);
-        print_row(k + 1, (double)(k + 1) * scn.dt, &st);
+        arm_step(&scn, &st, tau != NULL ? tau + RLARM_JOINTS * k : o->torque, 1, &ev);
+        print_row(&scn, k + 1, (double)(k + 1) * scn.dt, &st);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
         fprintf(stderr, "rlarm %s: write error on stdout\n", SIM_CMD);
@@ -152,7 +180,7 @@ int cmd_simulate(int argc, char **argv)
     sim_opts_t o;
     unsigned long given;
     memset(&o, 0, sizeof o);
-    o.model = ARM_MODEL_PAPER;
+    o.model = RLARM_JOINTS == 2 ? ARM_MODEL_PAPER : ARM_MODEL_RIGID; /* scn_default's */
     o.dt = 0.02;
     o.substep = 0.01;
     const int rc0 = cli_parse(&cli_simulate, argc, argv, &o, &given);
@@ -162,7 +190,7 @@ int cmd_simulate(int argc, char **argv)
         return EXIT_BADARG;
     if (o.file == NULL)
         return run(&o, NULL);
-    double *tau = malloc(o.steps > 0 ? (size_t)o.steps * 2 * sizeof *tau : sizeof *tau);
+    double *tau = malloc(o.steps > 0 ? (size_t)o.steps * RLARM_JOINTS * sizeof *tau : sizeof *tau);
     if (tau == NULL) {
         fprintf(stderr, "rlarm %s: out of memory for %ld torques\n", SIM_CMD, o.steps);
         return 1;

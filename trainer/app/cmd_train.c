@@ -44,13 +44,26 @@ typedef struct {
     int literal, resume, force;  /* --literal, --resume, --force */
 } train_opts_t;
 
-/* The presets of learn/train.h's preset_get. */
+/* The presets of learn/train.h's preset_get for this build's arm, and the default's
+ * index: build/rlarm3 (three joints) has only the three-link one. */
+#if RLARM_JOINTS == 2
 static const char *const presets[] = {"case1", "case2", NULL};
+#define PRESET_DEFAULT 1
+#define PRESET_HELP "(default case2; case2-3link: build/rlarm3)"
+#define PRESET_ABOUT ""
+#else
+static const char *const presets[] = {PRESET_3LINK, NULL};
+#define PRESET_DEFAULT 0
+#define PRESET_HELP "(default " PRESET_3LINK ")"
+#define PRESET_ABOUT                                                                        \
+    "\nbuild/rlarm3 (three links): --preset " PRESET_3LINK ", hashed into 262144 cells\n"  \
+    "unless --size says otherwise; the scenario's model is rigid."
+#endif
 
 #define O(f) offsetof(train_opts_t, f)
 static const cli_opt_t train_opts[] = {
     {"--preset", CLI_ENUM, NULL, O(preset), 0, 0, 0, presets, NULL, 0,
-     "CMAC layout and learning constants of Section 8.1 (default case2)"},
+     "CMAC layout and learning constants of Section 8.1 " PRESET_HELP},
     {"--seed", CLI_INT, "N", O(seed), 0, 2147483647.0, 0, NULL, NULL, 0, "seed (default 1)"},
     {"--cycles", CLI_UINT, "N", O(cycles), 1, 100000, 0, NULL, NULL, 0,
      "cycles of the whole run (default 200)"},
@@ -82,7 +95,7 @@ const cli_cmd_t cli_train = {
     CMD, "train a preset (case1, case2) and write log, checkpoints, tables",
     "Trains from scratch (or from DIR/checkpoint.bin with --resume) and writes\n"
     "DIR/log.csv as it goes, DIR/checkpoint.bin every few cycles and DIR/tables.bin\n"
-    "at the end. An existing run is only replaced with --force.",
+    "at the end. An existing run is only replaced with --force." PRESET_ABOUT,
     train_opts, sizeof train_opts / sizeof train_opts[0], cmd_train};
 
 /* The run's whole state: options, scenario, trainer and where it writes. */
@@ -271,7 +284,7 @@ int cmd_train(int argc, char **argv)
     char err[512];
     uint32_t done = 0;
     memset(&r, 0, sizeof r);
-    r.o = (train_opts_t){1, 1, 200, TRAIN_CYCLE_TRIALS, 5, 0, NULL, NULL, -1, -1, -1, 0, 0, 0};
+    r.o = (train_opts_t){PRESET_DEFAULT, 1, 200, TRAIN_CYCLE_TRIALS, 5, 0, NULL, NULL, -1, -1, -1, 0, 0, 0};
     const int prc = cli_parse(&cli_train, argc, argv, &r.o, NULL);
     if (prc != 0)
         return cli_exit(prc);

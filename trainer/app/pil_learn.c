@@ -33,18 +33,22 @@ static int learn_step(void *vctx, const float *x, float r, int end, float *tau)
     c->faults += flags != 0u;
     if (c->pil) {
         char line[128];
-        uint32_t tf[3];
+        uint32_t tf[PIL_WORDS];
         const int rc = pil_link_learn(&c->link, x, r, end, tf, line, sizeof line);
         if (rc == -1)
             return cli_error(c->cmd, "firmware did not answer at trial %d", c->trial), 3;
         if (rc != 0)
             return cli_error(c->cmd, "firmware said '%s' at trial %d", line, c->trial), 3;
-        if (tf[0] != pil_f2u(t[0]) || tf[1] != pil_f2u(t[1]) || tf[2] != flags) {
-            if (c->mismatches < 5)
-                fprintf(stderr,
-                        "rlarm %s: trial %d: host %08x %08x flags %x, firmware %08x %08x flags %x\n",
-                        c->cmd, c->trial, (unsigned)pil_f2u(t[0]), (unsigned)pil_f2u(t[1]),
-                        (unsigned)flags, (unsigned)tf[0], (unsigned)tf[1], (unsigned)tf[2]);
+        uint32_t host[PIL_WORDS];
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            host[j] = pil_f2u(t[j]);
+        host[RLARM_JOINTS] = flags;
+        if (memcmp(host, tf, sizeof tf) != 0) {
+            if (c->mismatches < 5) {
+                char where[32];
+                snprintf(where, sizeof where, "trial %d", c->trial);
+                pil_mismatch_print(c->cmd, where, host, tf);
+            }
             c->mismatches++;
         }
     }

@@ -37,8 +37,16 @@ int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t 
 int csv_log_read(const char *path, summary_cycle_t *c, int max, int *n, char *err,
                  size_t errlen);
 
-/* The header line of eval.csv, newline included. */
-#define CSV_EVAL_HEADER "start,theta1,theta2,label,outcome,steps,arrival_speed,torque_change\n"
+/* The header line of eval.csv, newline included: a theta column per joint. */
+#if RLARM_JOINTS == 2
+#define CSV_EVAL_THETAS "theta1,theta2,"
+#elif RLARM_JOINTS == 3
+#define CSV_EVAL_THETAS "theta1,theta2,theta3,"
+#else
+#error "no eval.csv header for this RLARM_JOINTS (2 or 3)"
+#endif
+#define CSV_EVAL_HEADER                                                                     \
+    "start," CSV_EVAL_THETAS "label,outcome,steps,arrival_speed,torque_change\n"
 
 /* Read an eval.csv (as csv_eval_write writes it) into st and res [0..max): *n rows.
  * 0, or -1 with a message naming the line and column in err. */
@@ -48,8 +56,15 @@ int csv_eval_read(const char *path, eval_start_t *st, eval_result_t *res, int ma
 /* The header line of a trace file, newline included. */
 extern const char csv_trace_header[];
 
-/* An eval_trace_fn: one trace row into the FILE * ctx. */
-void csv_trace_row(void *file, int step, double t, const arm_state_t *s, const double tau[2],
-                   double v, const char *event);
+/* Where csv_trace_row writes: the file, and the scenario whose arm gives the
+ * joint positions. */
+typedef struct {
+    FILE *file;            /* the trace file */
+    const scenario_t *scn; /* the task (its arm) */
+} csv_trace_t;
+
+/* An eval_trace_fn: one trace row; ctx is a csv_trace_t. */
+void csv_trace_row(void *ctx, int step, double t, const arm_state_t *s,
+                   const double tau[RLARM_JOINTS], double v, const char *event);
 
 #endif /* RLARM_CSV_H */

@@ -102,8 +102,8 @@ static int parse_hex_fields(const char *line, const char *prefix, const char *co
         if (*p != ' ')
             return -1;
         p++;
-        const size_t lk = strlen(keys[k]);
-        if (strncmp(p, keys[k], lk) != 0)
+        const size_t lk = keys ? strlen(keys[k]) : 0u; /* NULL keys: bare numbers */
+        if (keys && strncmp(p, keys[k], lk) != 0)
             return -1;
         p += lk;
         char *end;
@@ -183,24 +183,23 @@ int pil_link_reset(pil_link_t *l)
     return strcmp(line, "OK") != 0 ? PIL_E_PROTOCOL : PIL_OK;
 }
 
-/* Send "<cmd> w0 w1 ..." (n words, each as hex) and read the "T tau0 tau1 flags"
- * answer into tf; returns as pil_link_step. */
-static int exchange(pil_link_t *l, char cmd, const uint32_t *words, int n, uint32_t tf[3],
-                    char *line, size_t cap)
+/* Send "<cmd> w0 w1 ..." (n words, each as hex) and read the "T tau0 tau1 [tau2]
+ * flags" answer into tf; returns as pil_link_step. */
+static int exchange(pil_link_t *l, char cmd, const uint32_t *words, int n,
+                    uint32_t tf[PIL_WORDS], char *line, size_t cap)
 {
-    static const char *const bare[3] = {"", "", ""};
-    char out[160];
+    char out[16 + 9 * (RLARM_INPUTS + 2)];
     int len = snprintf(out, sizeof out, "%c", cmd);
     for (int i = 0; i < n; i++)
         len += snprintf(out + len, sizeof out - (size_t)len, " %08x", (unsigned)words[i]);
     snprintf(out + len, sizeof out - (size_t)len, "\n");
     if (fw_send(l, out) != 0 || fw_line(l, line, cap) != 0)
         return -1;
-    return parse_hex_fields(line, "T", bare, 3, tf) != 0 ? -2 : 0;
+    return parse_hex_fields(line, "T", NULL, PIL_WORDS, tf) != 0 ? -2 : 0;
 }
 
-int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], char *line,
-                  size_t cap)
+int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[PIL_WORDS],
+                  char *line, size_t cap)
 {
     uint32_t w[RLARM_INPUTS];
     for (int i = 0; i < RLARM_INPUTS; i++)
@@ -208,8 +207,8 @@ int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], ch
     return exchange(l, 'S', w, RLARM_INPUTS, tf, line, cap);
 }
 
-int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end, uint32_t tf[3],
-                   char *line, size_t cap)
+int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end,
+                   uint32_t tf[PIL_WORDS], char *line, size_t cap)
 {
     uint32_t w[RLARM_INPUTS + 2];
     for (int i = 0; i < RLARM_INPUTS; i++)
@@ -221,10 +220,21 @@ int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end,
 
 int pil_link_weights(pil_link_t *l, uint32_t *crc, char *line, size_t cap)
 {
-    static const char *const bare[1] = {""};
     if (fw_send(l, "W\n") != 0 || fw_line(l, line, cap) != 0)
         return -1;
-    return parse_hex_fields(line, "W", bare, 1, crc) != 0 ? -2 : 0;
+    return parse_hex_fields(line, "W", NULL, 1, crc) != 0 ? -2 : 0;
+}
+
+void pil_mismatch_print(const char *cmd, const char *where, const uint32_t host[PIL_WORDS],
+                        const uint32_t fw[PIL_WORDS])
+{
+    fprintf(stderr, "rlarm %s: %s: host", cmd, where);
+    for (int k = 0; k < PIL_WORDS; k++)
+        fprintf(stderr, " %08x", (unsigned)host[k]);
+    fprintf(stderr, ", firmware");
+    for (int k = 0; k < PIL_WORDS; k++)
+        fprintf(stderr, " %08x", (unsigned)fw[k]);
+    fprintf(stderr, " (torques, then flags)\n");
 }
 
 int pil_link_stop(pil_link_t *l)

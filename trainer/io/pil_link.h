@@ -21,6 +21,8 @@
 #include "rlarm_cmac.h"
 
 #define PIL_TIMEOUT_MS 20000 /* longest wait for one line from the firmware */
+/* words of a "T" answer: the torques' bits, then the flags (three joints: 4) */
+#define PIL_WORDS (RLARM_JOINTS + 1)
 
 /* Status of the functions below. */
 typedef enum {
@@ -61,21 +63,27 @@ int pil_link_banner(pil_link_t *l, pil_banner_t *b, char *line, size_t cap);
 /* "R" -> "OK". PIL_OK, PIL_E_SILENT or PIL_E_PROTOCOL. */
 int pil_link_reset(pil_link_t *l);
 
-/* One control step: send the inputs x, receive tf = {tau0 bits, tau1 bits, flags}.
+/* One control step: send the inputs x, receive tf = {tau0 bits, tau1 bits, [tau2 bits,]
+ * flags}.
  * The line received is left in line (cap bytes). PIL_OK, PIL_E_SILENT, or
  * PIL_E_PROTOCOL when the answer is not a "T" line. */
-int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[3], char *line,
-                  size_t cap);
+int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[PIL_WORDS],
+                  char *line, size_t cap);
 
 /* One on-line learning step (ctrl_learn_step on a learn image): x, the reward r
  * and the trial's end code (AGENT_*); returns as pil_link_step. */
-int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end, uint32_t tf[3],
-                   char *line, size_t cap);
+int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end,
+                   uint32_t tf[PIL_WORDS], char *line, size_t cap);
 
 /* "W" -> "W crc": ctrl_crc32 over the learn image's RAM weight table (its bytes, as
  * the host's little-endian floats). 0, -1 when no answer came, -2 when the line
  * (left in line) is not a "W" line. */
 int pil_link_weights(pil_link_t *l, uint32_t *crc, char *line, size_t cap);
+
+/* One line on stderr for a step whose words differ, "rlarm CMD: WHERE: host w...,
+ * firmware w... (torques, then flags)". */
+void pil_mismatch_print(const char *cmd, const char *where, const uint32_t host[PIL_WORDS],
+                        const uint32_t fw[PIL_WORDS]);
 
 /* Send "Q", close the pipes, wait for qemu (killed after 2 s). 1 when qemu exited
  * with status 0, else 0. */
