@@ -24,6 +24,18 @@ typedef struct {
     long mismatches;        /* steps whose torques or flags differ (PIL) */
 } learn_ctx_t;
 
+void pil_mismatch_print(const char *cmd, const char *where, const uint32_t host[PIL_WORDS],
+                        const uint32_t fw[PIL_WORDS])
+{
+    fprintf(stderr, "rlarm %s: %s: host", cmd, where);
+    for (int k = 0; k < PIL_WORDS; k++)
+        fprintf(stderr, " %08x", (unsigned)host[k]);
+    fprintf(stderr, ", firmware");
+    for (int k = 0; k < PIL_WORDS; k++)
+        fprintf(stderr, " %08x", (unsigned)fw[k]);
+    fprintf(stderr, " (torques, then flags)\n");
+}
+
 static int learn_step(void *vctx, const float *x, float r, int end, float *tau)
 {
     learn_ctx_t *c = vctx;

@@ -18,6 +18,7 @@
 #ifndef RLARM_PIL_LEARN_H
 #define RLARM_PIL_LEARN_H
 
+#include "io/pil_link.h"
 #include "io/tables.h"
 #include "sim/scenario.h"
 
@@ -37,5 +38,10 @@ typedef struct {
 
 /* Run it; 0 when every check passed, 1 on a mismatch, another code on a failed link. */
 int pil_learn(const pil_learn_t *o);
+
+/* One line on stderr for a step whose words differ, "rlarm CMD: WHERE: host w...,
+ * firmware w... (torques, then flags)". */
+void pil_mismatch_print(const char *cmd, const char *where, const uint32_t host[PIL_WORDS],
+                        const uint32_t fw[PIL_WORDS]);
 
 #endif /* RLARM_PIL_LEARN_H */

@@ -225,18 +225,6 @@ int pil_link_weights(pil_link_t *l, uint32_t *crc, char *line, size_t cap)
     return parse_hex_fields(line, "W", NULL, 1, crc) != 0 ? -2 : 0;
 }
 
-void pil_mismatch_print(const char *cmd, const char *where, const uint32_t host[PIL_WORDS],
-                        const uint32_t fw[PIL_WORDS])
-{
-    fprintf(stderr, "rlarm %s: %s: host", cmd, where);
-    for (int k = 0; k < PIL_WORDS; k++)
-        fprintf(stderr, " %08x", (unsigned)host[k]);
-    fprintf(stderr, ", firmware");
-    for (int k = 0; k < PIL_WORDS; k++)
-        fprintf(stderr, " %08x", (unsigned)fw[k]);
-    fprintf(stderr, " (torques, then flags)\n");
-}
-
 int pil_link_stop(pil_link_t *l)
 {
     int status = 0;

@@ -80,11 +80,6 @@ int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end,
  * (left in line) is not a "W" line. */
 int pil_link_weights(pil_link_t *l, uint32_t *crc, char *line, size_t cap);
 
-/* One line on stderr for a step whose words differ, "rlarm CMD: WHERE: host w...,
- * firmware w... (torques, then flags)". */
-void pil_mismatch_print(const char *cmd, const char *where, const uint32_t host[PIL_WORDS],
-                        const uint32_t fw[PIL_WORDS]);
-
 /* Send "Q", close the pipes, wait for qemu (killed after 2 s). 1 when qemu exited
  * with status 0, else 0. */
 int pil_link_stop(pil_link_t *l);

@@ -13,6 +13,7 @@
 #include "sim/arm.h"
 
 #include <math.h>
+#include "sim/geom.h"
 #include "sim/trig.h"
 
 /* Appendix A.2, exactly as printed. */
@@ -213,38 +214,6 @@ int arm_ik(const scenario_t *s, const double p[2], double sol[2][2])
     return inside;
 }
 
-/* A link as the segment from a along d (to a + d), with |d| and its bounding box. */
-typedef struct {
-    double a[2], d[2], ad[2], lo[2], hi[2];
-} seg_t;
-
-static inline seg_t seg_of(const double a[2], const double b[2])
-{
-    seg_t g;
-    for (int i = 0; i < 2; i++) {
-        g.a[i] = a[i];
-        g.d[i] = b[i] - a[i];
-        g.ad[i] = fabs(g.d[i]);
-        g.lo[i] = a[i] < b[i] ? a[i] : b[i];
-        g.hi[i] = a[i] < b[i] ? b[i] : a[i];
-    }
-    return g;
-}
-
-/* 1 when some point of segment g lies inside or on the closed rectangle r. The
- * separating-axis test, exact for a segment and a rectangle: they meet unless the
- * bounding boxes are apart (which settles almost every test) or the segment's line
- * leaves all of r on one side (|cross(d, centre - a)| > r's half extent along the
- * line's normal). No division, unlike clipping. */
-static inline int seg_hits_rect(const seg_t *g, const scn_rect_t *r)
-{
-    if (g->hi[0] < r->x0 || g->lo[0] > r->x1 || g->hi[1] < r->y0 || g->lo[1] > r->y1)
-        return 0;
-    const double cx = 0.5 * (r->x0 + r->x1) - g->a[0], cy = 0.5 * (r->y0 + r->y1) - g->a[1];
-    const double hx = 0.5 * (r->x1 - r->x0), hy = 0.5 * (r->y1 - r->y0);
-    return fabs(g->d[0] * cy - g->d[1] * cx) <= hx * g->ad[1] + hy * g->ad[0];
-}
-
 static const double shoulder[2] = {0.0, 0.0};
 
 /* Limits first (joint 0, then 1), then obstacles (link 0 against all, then link 1),
@@ -259,15 +228,15 @@ static rl_event_kind_t collides_at(const scenario_t *s, const double th[2],
             return RL_EV_LIMIT;
         }
     }
-    const seg_t l1 = seg_of(shoulder, elbow), l2 = seg_of(elbow, tip);
+    const geom_seg_t l1 = geom_seg_of(shoulder, elbow), l2 = geom_seg_of(elbow, tip);
     for (int k = 0; k < s->n_obstacles; k++) {
-        if (seg_hits_rect(&l1, &s->obs[k])) {
+        if (geom_seg_hits(&l1, &s->obs[k])) {
             *joint = 0;
             return RL_EV_OBSTACLE;
         }
     }
     for (int k = 0; k < s->n_obstacles; k++) {
-        if (seg_hits_rect(&l2, &s->obs[k])) {
+        if (geom_seg_hits(&l2, &s->obs[k])) {
             *joint = 1;
             return RL_EV_OBSTACLE;
         }
@@ -361,13 +330,6 @@ static int n_checks(const scenario_t *s, double bound)
     return (int)ceil(bound / s->check_step);
 }
 
-/* Rectangle r grown by g on every side: holds every point within g of r. */
-static scn_rect_t grown(const scn_rect_t *r, double g)
-{
-    scn_rect_t q = {r->x0 - g, r->y0 - g, r->x1 + g, r->y1 + g};
-    return q;
-}
-
 /* 1 when no configuration after prev (trig tp) up to cur can hold an event, so the
  * interpolated checks and the one at cur would all pass and can be skipped: a point
  * that moves at most b can only enter an obstacle if it starts inside the obstacle
@@ -386,10 +348,10 @@ static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_tr
     double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1], reach = s->tol + b2;
     if (dx * dx + dy * dy <= reach * reach)
         return 0;
-    const seg_t l1 = seg_of(shoulder, elbow), l2 = seg_of(elbow, tip);
+    const geom_seg_t l1 = geom_seg_of(shoulder, elbow), l2 = geom_seg_of(elbow, tip);
     for (int k = 0; k < s->n_obstacles; k++) {
-        scn_rect_t g1 = grown(&s->obs[k], b1), g2 = grown(&s->obs[k], b2);
-        if (seg_hits_rect(&l1, &g1) || seg_hits_rect(&l2, &g2))
+        scn_rect_t g1 = geom_grown(&s->obs[k], b1), g2 = geom_grown(&s->obs[k], b2);
+        if (geom_seg_hits(&l1, &g1) || geom_seg_hits(&l2, &g2))
             return 0;
     }
     return 1;

@@ -1,12 +1,48 @@
 /*
- * geom.h - segment against axis-aligned rectangle, for the collision checks.
- * (sim/arm.c holds the same two functions for the fast two-link code; it is to
- * include this header once the arm.c speed work is merged.)
+ * geom.h - segment against axis-aligned rectangle, for the collision checks of
+ * both arms. Two exact tests: the separating-axis one on a prepared segment
+ * (geom_seg_t: no division), the two-link hot path of sim/arm.c; and clipping
+ * (Liang-Barsky), the n-link arm of sim/arm_n.c, whose three-link results were
+ * made with it (the two can differ in the last bit on a touching link, so
+ * switching it would move those results).
  */
 #ifndef RLARM_GEOM_H
 #define RLARM_GEOM_H
 
+#include <math.h>
 #include "sim/scenario.h"
+
+/* A link as the segment from a along d (to a + d), with |d| and its bounding box. */
+typedef struct {
+    double a[2], d[2], ad[2], lo[2], hi[2];
+} geom_seg_t;
+
+static inline geom_seg_t geom_seg_of(const double a[2], const double b[2])
+{
+    geom_seg_t g;
+    for (int i = 0; i < 2; i++) {
+        g.a[i] = a[i];
+        g.d[i] = b[i] - a[i];
+        g.ad[i] = fabs(g.d[i]);
+        g.lo[i] = a[i] < b[i] ? a[i] : b[i];
+        g.hi[i] = a[i] < b[i] ? b[i] : a[i];
+    }
+    return g;
+}
+
+/* 1 when some point of segment g lies inside or on the closed rectangle r. The
+ * separating-axis test, exact for a segment and a rectangle: they meet unless the
+ * bounding boxes are apart (which settles almost every test) or the segment's line
+ * leaves all of r on one side (|cross(d, centre - a)| > r's half extent along the
+ * line's normal). No division, unlike clipping. */
+static inline int geom_seg_hits(const geom_seg_t *g, const scn_rect_t *r)
+{
+    if (g->hi[0] < r->x0 || g->lo[0] > r->x1 || g->hi[1] < r->y0 || g->lo[1] > r->y1)
+        return 0;
+    const double cx = 0.5 * (r->x0 + r->x1) - g->a[0], cy = 0.5 * (r->y0 + r->y1) - g->a[1];
+    const double hx = 0.5 * (r->x1 - r->x0), hy = 0.5 * (r->y1 - r->y0);
+    return fabs(g->d[0] * cy - g->d[1] * cx) <= hx * g->ad[1] + hy * g->ad[0];
+}
 
 /* Liang-Barsky: the part of the segment with p t <= q, t in [t0, t1]; 0 if empty. */
 static inline int geom_lb_clip(double p, double q, double *t0, double *t1)
