@@ -28,11 +28,13 @@
 #if RLARM_JOINTS == 2
 #define SIM_STATE_NAMES "TH1,TH1DOT,TH2,TH2DOT"
 #define SIM_TORQUE_NAMES "T1,T2"
+#define SIM_TORQUE_LINE "'tau1,tau2'"
 #define SIM_MODEL_HELP "dynamics: paper (eqs. 16-17, gravity sign fixed) or rigid (default paper)"
 #define SIM_COLUMNS "theta1,theta1dot,theta2,theta2dot"
 #elif RLARM_JOINTS == 3
 #define SIM_STATE_NAMES "TH1,TH1DOT,TH2,TH2DOT,TH3,TH3DOT"
 #define SIM_TORQUE_NAMES "T1,T2,T3"
+#define SIM_TORQUE_LINE "'tau1,tau2,tau3'"
 #define SIM_MODEL_HELP "dynamics: rigid, the three-link arm's only model (default rigid)"
 #define SIM_COLUMNS "theta1,theta1dot,theta2,theta2dot,theta3,theta3dot"
 #else
@@ -57,7 +59,7 @@ static const cli_opt_t sim_opts[] = {
     {"--torque", CLI_DOUBLES, SIM_TORQUE_NAMES, O(torque), -SIM_MAX_TORQUE, SIM_MAX_TORQUE,
      RLARM_JOINTS, NULL, NULL, 0, "constant torques for every step, Nm (this or --torques)"},
     {"--torques", CLI_STRING, "FILE", O(file), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
-     "one 'tau1,tau2' line per control step, at least N lines (this or --torque)"},
+     "one " SIM_TORQUE_LINE " line per control step, at least N lines (this or --torque)"},
     {"--steps", CLI_INT, "N", O(steps), 0, SIM_MAX_STEPS, 0, NULL, NULL, 1,
      "control steps to integrate"},
     {"--dt", CLI_DOUBLE, "SECONDS", O(dt), 1e-6, 10.0, 0, NULL, NULL, 0,
@@ -96,7 +98,7 @@ static int check_opts(const sim_opts_t *o, unsigned long given)
     return 0;
 }
 
-/* One "tau1,tau2" line (a trailing newline or CR allowed). */
+/* One SIM_TORQUE_LINE line (a trailing newline or CR allowed). */
 static int parse_torque_line(char *line, double tau[RLARM_JOINTS])
 {
     size_t n = strlen(line);
@@ -127,7 +129,7 @@ static int read_torques(const char *path, long n, double *tau)
         }
         if (parse_torque_line(buf, tau + RLARM_JOINTS * k) != 0) {
             fclose(fp);
-            return cli_error(SIM_CMD, "--torques: %s:%ld: not 'tau1,tau2' with each in [%g, %g] Nm",
+            return cli_error(SIM_CMD, "--torques: %s:%ld: not " SIM_TORQUE_LINE " with each in [%g, %g] Nm",
                              path, k + 1, -SIM_MAX_TORQUE, SIM_MAX_TORQUE);
         }
     }
