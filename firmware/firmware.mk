@@ -27,8 +27,10 @@ RV_ARCH     := -march=rv32imafc -mabi=ilp32f -mcmodel=medany
 FW_OPT      ?= -O2
 # The strict list of the core, plus freestanding code generation. -ffp-contract=off
 # as on the host: a fused multiply-add would break bit equality with the host.
+# RLARM_CTRL_FIXED: the controller takes the layout and format of the image's
+# rlarm_tables_gen.h as compile-time constants (the host keeps the run-time path).
 FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
-               -ffunction-sections -fdata-sections -Iinclude
+               -ffunction-sections -fdata-sections -Iinclude -DRLARM_CTRL_FIXED=1
 FW_PORT      := firmware/port/mps2-an386
 FW_CORE_SRC  := firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
                 firmware/core/reward.c firmware/ctrl/ctrl.c

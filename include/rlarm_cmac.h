@@ -71,6 +71,7 @@ static inline uint32_t cmac_hash(uint32_t k, const uint32_t elem[RLARM_INPUTS])
 {
     uint32_t h = 2166136261u;
     h = (h ^ k) * 16777619u;
+    RLARM_UNROLL
     for (int i = 0; i < RLARM_INPUTS; i++)
         h = (h ^ elem[i]) * 16777619u;
     /* murmur3's fmix32: every input bit affects every output bit */

@@ -54,6 +54,14 @@
 #error "RLARM_QUEUE_MAX must be 1..32"
 #endif
 
+/* Unroll a loop of a compile-time count (K, inputs, joints), so that the
+ * controller's step is straight-line code on the MCU; GCC-only, a no-op elsewhere. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define RLARM_UNROLL _Pragma("GCC unroll 64")
+#else
+#define RLARM_UNROLL
+#endif
+
 /* C99 static assertion (negative array size on failure), as nanopb's pb.h. */
 #define RLARM_STATIC_ASSERT(cond, name) typedef char rlarm_static_assert_##name[(cond) ? 1 : -1]
 

@@ -50,6 +50,12 @@
 #ifndef RLARM_CTRL_LEARN
 #define RLARM_CTRL_LEARN 0
 #endif
+/* 1: the firmware's build, whose ctrl.c takes the layout and format from the
+ * generated rlarm_tables_gen.h (on its include path) and compiles only that path of
+ * the step; 0: the layout and format come at run time from the descriptor. */
+#ifndef RLARM_CTRL_FIXED
+#define RLARM_CTRL_FIXED 0
+#endif
 #if RLARM_CTRL_LEARN
 #include "rlarm_learner.h"
 #include "rlarm_prng.h"
@@ -93,6 +99,8 @@
 #define CTRL_E_LIMITS (-4) /* a limit not finite, min > max, a bound not > 0, or so far
                               outside the CMAC that its fine cell overflows 2^30 */
 #define CTRL_E_LEARN (-5)  /* learning needs all RLARM_FUNCS tables, or bad params */
+#define CTRL_E_BUILD (-6)  /* a firmware built for a fixed layout (RLARM_CTRL_FIXED) was given
+                              tables of another layout or format */
 
 /* Fault flags of one step (ORed; 0 = a good step). A step with any flag outputs 0 Nm. */
 #define CTRL_FAULT_NONFINITE 0x1u /* some input is NaN or infinite */
@@ -121,18 +129,37 @@ typedef struct {
     float torque_max;           /* output saturation, Nm */
 } ctrl_limits_t;
 
+/* The layout as the step uses it, two inputs per 32-bit word: input 2p in the low
+ * 16-bit lane, input 2p+1 in the high one (both lanes non-negative and < 2^15, so
+ * that halfword SIMD arithmetic, or the same in plain C, computes all of them at
+ * once). ctrl_init derives it from the descriptor; a firmware built with
+ * RLARM_CTRL_FIXED=1 has it as constants of the generated tables header, and its
+ * ctrl_init refuses (CTRL_E_BUILD) a descriptor that derives anything else. */
+typedef struct {
+    float lo[RLARM_INPUTS];               /* CMAC lower bound of input i */
+    float scale[RLARM_INPUTS];            /* K / width[i] */
+    uint32_t top2[RLARM_INPUTS / 2];      /* lanes K * (q_i - 1): the last element's first fine cell */
+    uint32_t stride2[RLARM_INPUTS / 2];   /* lanes stride_i (direct; 0 when hashed) */
+    uint32_t kcells;                      /* K * cells of one tiling (direct; 0 when hashed) */
+    uint32_t mask;                        /* size - 1 (hashed; 0 when direct) */
+    uint32_t hashed;                      /* 1 when hashed */
+    uint32_t format;                      /* CTRL_FMT_F32 or CTRL_FMT_I16 */
+} ctrl_fast_t;
+
 /* The controller; the caller owns it and the tables it points to. */
 typedef struct {
     cmac_layout_t layout;     /* the CMAC, from the descriptor */
+    ctrl_fast_t fast;         /* the step's packed layout, from the descriptor */
     const ctrl_tables_t *tab; /* the tables */
+    const void *mu[RLARM_JOINTS];   /* the mu table of joint j (float or int16, as tab->format) */
+    float mu_scale[RLARM_JOINTS];   /* int16: the value of one unit of mu_j's table */
     ctrl_limits_t lim;        /* limits, checked */
     float in_lo[RLARM_INPUTS]; /* accepted lower bound of input i (from lim) */
     float in_hi[RLARM_INPUTS]; /* accepted upper bound of input i (from lim) */
-    float in_mid[RLARM_INPUTS];   /* (in_lo + in_hi) / 2: centre of the accepted range */
-    uint32_t in_half_bits[RLARM_INPUTS]; /* bits of (in_hi - in_lo) / 2, the half-width */
+    float in_mid[RLARM_INPUTS];    /* (in_lo + in_hi) / 2: centre of the accepted range */
+    uint32_t in_half[RLARM_INPUTS]; /* bits of (in_hi - in_lo) / 2, the half-width */
+    uint32_t tmax2;             /* bits of torque_max shifted left by 1 */
     uint32_t path;              /* fast path of the step: bit 0 int16, bit 1 hashed */
-    int32_t top[RLARM_INPUTS];  /* K * (q_i - 1): first fine cell of input i's last element */
-    uint32_t qm[RLARM_INPUTS];  /* q_i - 1: the last element of input i */
     uint32_t steps;           /* steps since reset */
     uint32_t faults;          /* faulted steps since reset */
     uint32_t last_fault;      /* CTRL_FAULT_* flags of the latest step */

@@ -131,6 +131,9 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
         w("#define RLARM_TABLES_Q%d %du" % (i, t.q[i]))
     w("#define RLARM_TABLES_LO {%s}" % ", ".join(c_float(v) for v in t.lo))
     w("#define RLARM_TABLES_WIDTH {%s}" % ", ".join(c_float(v) for v in t.width))
+    # K / width in float32, as cmac_layout_init computes it (IEEE division, correctly rounded)
+    w("#define RLARM_TABLES_SCALE {%s} /* K / width */"
+      % ", ".join(c_float(np.float32(K) / np.float32(v)) for v in t.width))
     w("#define RLARM_TABLES_HASH \"%s\"" % ("FNV-1a-32 + fmix32 of (k, elements), masked"
                                             if t.hashed else "none (direct index)"))
     w("#define RLARM_TABLES_LAYOUT_ID 0x%08xu /* CRC-32 of K, size, hashed, lo, width, q */"
@@ -156,6 +159,10 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     w("#if defined(RLARM_EXPECT_LAYOUT_ID) && RLARM_EXPECT_LAYOUT_ID != RLARM_TABLES_LAYOUT_ID")
     w('#error "these tables were made for another CMAC layout than the firmware expects (RLARM_EXPECT_LAYOUT_ID)"')
     w("#endif")
+    w("")
+    w("/* RLARM_TABLES_LAYOUT_ONLY: the macros above without the tables (the controller's")
+    w(" * fixed-layout build, RLARM_CTRL_FIXED, takes its constants from them). */")
+    w("#ifndef RLARM_TABLES_LAYOUT_ONLY")
     w("")
     ptr_f32 = {}
     ptr_i16 = {}
@@ -192,6 +199,7 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     w("    .scale = {%s}," % ", ".join(c_float(scales[n]) if n in scales else "0.0f" for n in FUNC_NAMES))
     w("};")
     w("")
+    w("#endif /* RLARM_TABLES_LAYOUT_ONLY */")
     w("#endif /* %s */" % guard)
     return "\n".join(L) + "\n"
 

@@ -3,13 +3,71 @@
 
 #include <stddef.h>
 
-/* Unroll the fixed loops of the step (K, inputs, joints: compile-time counts), so
- * the fast path is straight-line code on the MCU; GCC-only, a no-op elsewhere. */
-#if defined(__GNUC__) && !defined(__clang__)
-#define CTRL_UNROLL _Pragma("GCC unroll 64")
+/* Halfword SIMD of the Cortex-M4/M7 (ACLE intrinsics, a compiler header); other
+ * targets compute the same lanes in plain C. */
+#if defined(__ARM_FEATURE_SIMD32) && __ARM_FEATURE_SIMD32
+#include <arm_acle.h>
+#define CTRL_SIMD32 1
 #else
-#define CTRL_UNROLL
+#define CTRL_SIMD32 0
 #endif
+
+/* Lanes: K * e_i must stay below 2^15 and the element of tiling k is
+ * (f + k) / K, taken as (f + k) with its low log2(K) bits cleared. */
+RLARM_STATIC_ASSERT((RLARM_CMAC_K & (RLARM_CMAC_K - 1)) == 0, ctrl_needs_K_a_power_of_two);
+#define LANE_LIMIT 32768u
+#define LANE_ELEM ((0xFFFFu & ~(uint32_t)(RLARM_CMAC_K - 1)) * 0x10001u)
+
+#if RLARM_CTRL_FIXED
+/* Only the layout's constants of the generated header, not its tables. */
+#define RLARM_TABLES_LAYOUT_ONLY 1
+#include "rlarm_tables_gen.h"
+#if RLARM_INPUTS != 4
+#error "RLARM_CTRL_FIXED: the generated header describes a two-joint arm"
+#endif
+#define FIX_K ((uint32_t)RLARM_CMAC_K)
+#define FIX_LANES(a, b) ((uint32_t)(a) | (uint32_t)(b) << 16)
+#define FIX_DIRECT (!RLARM_TABLES_HASHED)
+RLARM_STATIC_ASSERT(FIX_K * RLARM_TABLES_Q0 <= LANE_LIMIT && FIX_K * RLARM_TABLES_Q1 <= LANE_LIMIT &&
+                        FIX_K * RLARM_TABLES_Q2 <= LANE_LIMIT && FIX_K * RLARM_TABLES_Q3 <= LANE_LIMIT,
+                    fixed_layout_fits_lanes);
+RLARM_STATIC_ASSERT(!FIX_DIRECT || RLARM_TABLES_Q0 * RLARM_TABLES_Q1 * RLARM_TABLES_Q2 < LANE_LIMIT,
+                    fixed_strides_fit_lanes);
+/* The step's layout at compile time: the compiler folds every field into the code. */
+static const ctrl_fast_t ctrl_fixed = {
+    .lo = RLARM_TABLES_LO,
+    .scale = RLARM_TABLES_SCALE,
+    .top2 = {FIX_LANES(FIX_K * (RLARM_TABLES_Q0 - 1u), FIX_K * (RLARM_TABLES_Q1 - 1u)),
+             FIX_LANES(FIX_K * (RLARM_TABLES_Q2 - 1u), FIX_K * (RLARM_TABLES_Q3 - 1u))},
+    .stride2 = {FIX_DIRECT * FIX_LANES(1u, RLARM_TABLES_Q0),
+                FIX_DIRECT * FIX_LANES(RLARM_TABLES_Q0 * RLARM_TABLES_Q1,
+                                       RLARM_TABLES_Q0 * RLARM_TABLES_Q1 * RLARM_TABLES_Q2)},
+    .kcells = FIX_DIRECT * RLARM_TABLES_DIRECT_CELLS,
+    .mask = RLARM_TABLES_HASHED * (RLARM_TABLES_SIZE - 1u),
+    .hashed = RLARM_TABLES_HASHED,
+    .format = RLARM_TABLES_FORMAT,
+};
+#endif
+
+static uint32_t f2u(float v)
+{
+    union {
+        float f;
+        uint32_t u;
+    } c;
+    c.f = v;
+    return c.u;
+}
+
+static float u2f(uint32_t v)
+{
+    union {
+        float f;
+        uint32_t u;
+    } c;
+    c.u = v;
+    return c.f;
+}
 
 /* Finite float test without libm: NaN fails every comparison, infinities fail the
  * bound. */
@@ -52,6 +110,42 @@ static int tables_ok(const ctrl_tables_t *tab, uint32_t need_all)
     return 1;
 }
 
+/* The step's packed layout of L; 0 when some input needs more than the lanes hold. */
+static int fast_init(ctrl_fast_t *P, const cmac_layout_t *L, uint32_t format)
+{
+    const uint32_t K = (uint32_t)RLARM_CMAC_K;
+    for (int i = 0; i < RLARM_INPUTS; i++) {
+        if (L->q[i] > LANE_LIMIT / K || (!L->hashed && L->stride[i] >= LANE_LIMIT))
+            return 0;
+        P->lo[i] = L->lo[i];
+        P->scale[i] = L->scale[i];
+    }
+    for (int p = 0; p < RLARM_INPUTS / 2; p++) {
+        P->top2[p] = K * (L->q[2 * p] - 1u) | K * (L->q[2 * p + 1] - 1u) << 16;
+        P->stride2[p] = L->hashed ? 0u : L->stride[2 * p] | L->stride[2 * p + 1] << 16;
+    }
+    P->kcells = L->hashed ? 0u : K * L->cells;
+    P->mask = L->hashed ? L->size - 1u : 0u;
+    P->hashed = L->hashed;
+    P->format = format;
+    return 1;
+}
+
+#if RLARM_CTRL_FIXED
+/* 1 when P is the compiled-in layout, every float bit for bit. */
+static int fast_is_fixed(const ctrl_fast_t *P)
+{
+    const ctrl_fast_t *F = &ctrl_fixed;
+    uint32_t diff = (P->kcells ^ F->kcells) | (P->mask ^ F->mask) | (P->hashed ^ F->hashed) |
+                    (P->format ^ F->format);
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        diff |= (f2u(P->lo[i]) ^ f2u(F->lo[i])) | (f2u(P->scale[i]) ^ f2u(F->scale[i]));
+    for (int p = 0; p < RLARM_INPUTS / 2; p++)
+        diff |= (P->top2[p] ^ F->top2[p]) | (P->stride2[p] ^ F->stride2[p]);
+    return diff == 0;
+}
+#endif
+
 int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t *lim)
 {
     if (cmac_layout_init(&c->layout, tab->lo, tab->width, tab->q, tab->size) != CMAC_OK)
@@ -60,6 +154,12 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         return CTRL_E_HASHED;
     if (!tables_ok(tab, 0))
         return CTRL_E_FORMAT;
+    if (!fast_init(&c->fast, &c->layout, tab->format))
+        return CTRL_E_LAYOUT;
+#if RLARM_CTRL_FIXED
+    if (!fast_is_fixed(&c->fast))
+        return CTRL_E_BUILD;
+#endif
     for (int j = 0; j < RLARM_JOINTS; j++)
         if (!finite_f(lim->th_min[j]) || !finite_f(lim->th_max[j]) ||
             !(lim->th_min[j] <= lim->th_max[j]))
@@ -71,26 +171,24 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
     c->lim = *lim;
     c->path = (tab->format == CTRL_FMT_I16 ? 1u : 0u) | (c->layout.hashed ? 2u : 0u);
     for (int j = 0; j < RLARM_JOINTS; j++) {
+        const int f = RLARM_F_MU(j);
+        c->mu[j] = tab->format == CTRL_FMT_I16 ? (const void *)tab->i16[f] : (const void *)tab->f32[f];
+        c->mu_scale[j] = tab->format == CTRL_FMT_I16 ? tab->scale[f] : 1.0f;
         c->in_lo[2 * j] = lim->th_min[j];
         c->in_hi[2 * j] = lim->th_max[j];
         c->in_lo[2 * j + 1] = -lim->rate_max;
         c->in_hi[2 * j + 1] = lim->rate_max;
     }
+    c->tmax2 = f2u(lim->torque_max) << 1;
     for (int i = 0; i < RLARM_INPUTS; i++) {
-        /* (x - lo) * scale is monotonic in x: its ends bound every accepted input's. */
+        /* (x - lo) * scale is monotonic in x: its ends bound every accepted input's,
+         * and the lanes hold fine cells of magnitude below 2^15. */
         const float u0 = (c->in_lo[i] - c->layout.lo[i]) * c->layout.scale[i];
         const float u1 = (c->in_hi[i] - c->layout.lo[i]) * c->layout.scale[i];
-        if (!(u0 >= -1073741824.0f && u1 <= 1073741824.0f))
+        if (!(u0 > -32768.0f && u1 < 32768.0f))
             return CTRL_E_LIMITS;
-        union {
-            float f;
-            uint32_t u;
-        } h;
         c->in_mid[i] = 0.5f * (c->in_lo[i] + c->in_hi[i]);
-        h.f = 0.5f * (c->in_hi[i] - c->in_lo[i]);
-        c->in_half_bits[i] = h.u;
-        c->top[i] = (int32_t)((c->layout.q[i] - 1u) * (uint32_t)RLARM_CMAC_K);
-        c->qm[i] = c->layout.q[i] - 1u;
+        c->in_half[i] = f2u(0.5f * (c->in_hi[i] - c->in_lo[i]));
     }
 #if RLARM_CTRL_LEARN
     c->w = NULL;
@@ -111,30 +209,28 @@ void ctrl_reset(ctrl_instance_t *c)
 #endif
 }
 
-/* The fault flags of input x. Fast path: for each input, the bits of
- * |x - centre| (sign cleared) compared as an unsigned integer with the bits of
- * the half-width: for non-negative floats the bit order is the numeric order,
- * and NaN and infinity lie above every finite half-width, so one integer compare
- * accepts exactly the finite x with |x - centre| <= half-width (float arithmetic).
- * The two flags are told apart only on the fault path. */
-static inline uint32_t check_input(const ctrl_instance_t *c, const float x[RLARM_INPUTS])
+/* The flags of an input that failed the fast test: the two told apart. */
+static uint32_t input_fault(const float x[RLARM_INPUTS])
 {
-    uint32_t out = 0;
-    CTRL_UNROLL
-    for (int i = 0; i < RLARM_INPUTS; i++) {
-        union {
-            float f;
-            uint32_t u;
-        } d;
-        d.f = x[i] - c->in_mid[i];
-        out |= (uint32_t)((d.u & 0x7FFFFFFFu) > c->in_half_bits[i]);
-    }
-    if (!out)
-        return 0;
     uint32_t nonfinite = 0;
     for (int i = 0; i < RLARM_INPUTS; i++)
         nonfinite |= (uint32_t)!finite_f(x[i]);
     return nonfinite ? CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE : CTRL_FAULT_RANGE;
+}
+
+/* The fault flags of input x. Fast path: for each input, the bits of |x - centre|
+ * (the sign cleared) minus those of the half-width, as a signed integer: for
+ * non-negative floats the bit order is the numeric order, and NaN and infinity lie
+ * above every finite half-width, so the difference is negative for exactly the x
+ * that are not finite or have |x - centre| > half-width (float arithmetic); the
+ * inputs' differences ORed, one sign test. */
+static inline uint32_t check_input(const ctrl_instance_t *c, const float x[RLARM_INPUTS])
+{
+    uint32_t out = 0;
+    RLARM_UNROLL
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        out |= c->in_half[i] - (f2u(x[i] - c->in_mid[i]) & 0x7FFFFFFFu);
+    return out >> 31 ? input_fault(x) : 0u;
 }
 
 /* Saturate a torque to [-tmax, tmax]; NaN passes through (the callers test it). */
@@ -157,111 +253,169 @@ static uint32_t fault(ctrl_instance_t *c, uint32_t flags, float tau[RLARM_JOINTS
     return flags;
 }
 
-/* The K tiles of x (see rlarm_ctrl.h, step 2), for a constant `hashed`. The fine
- * cell is clamped to K * (q - 1), the first fine cell of the last element: every
- * tiling then gives (f + k) / K <= q - 1 with no further clamp, the same elements
- * as cmac_tiles' min((f + k) / K, q - 1) on its f clamped to K * q - 1. */
-static inline __attribute__((always_inline)) void tiles_fast(const ctrl_instance_t *c,
+/* Two signed lanes (each of magnitude below 2^15), each clamped to [0, its top]. */
+static inline uint32_t clamp_lanes(uint32_t h, uint32_t top)
+{
+#if CTRL_SIMD32
+    /* the builtin behind ACLE's __usat16, whose macro trips -Wsign-conversion */
+    h = (uint32_t)__builtin_arm_usat16((int32_t)h, 15);
+    return h - __uqsub16(h, top); /* min(h, top) per lane: h - max(h - top, 0) */
+#else
+    uint32_t out = 0;
+    for (int s = 0; s < 32; s += 16) {
+        const uint32_t u = (h >> s) & 0xFFFFu, t = (top >> s) & 0xFFFFu;
+        const uint32_t v = u >= 0x8000u ? 0u : u; /* a negative lane: 0 */
+        out |= (v > t ? t : v) << s;
+    }
+    return out;
+#endif
+}
+
+/* acc + the sum of the two lane products of a and b (lanes below 2^15). */
+static inline uint32_t dot_lanes(uint32_t a, uint32_t b, uint32_t acc)
+{
+#if CTRL_SIMD32
+    return (uint32_t)__smlad((int16x2_t)a, (int16x2_t)b, (int32_t)acc);
+#else
+    return acc + (a & 0xFFFFu) * (b & 0xFFFFu) + (a >> 16) * (b >> 16);
+#endif
+}
+
+/* The K tiles of x (see rlarm_ctrl.h, step 2), as cell * unit (unit: the bytes of
+ * a weight, or 1), for a constant `hashed`. The fine cells of inputs 2p and 2p+1
+ * go side by side in one word, clamped to K * (q - 1), the first fine cell of the
+ * last element: every tiling k then takes the element (f + k) / K <= q - 1 with no
+ * further clamp, the same elements as cmac_tiles' min((f + k) / K, q - 1) on its f
+ * clamped to K * q - 1. Direct: the cell as the dot product of the lanes
+ * K * element with the lanes of the strides, plus k * cells, all times K. */
+static inline __attribute__((always_inline)) void tiles_fast(const ctrl_fast_t *P,
                                                              const float x[RLARM_INPUTS],
                                                              uint32_t tiles[RLARM_CMAC_K],
-                                                             int hashed)
+                                                             int hashed, uint32_t unit)
 {
-    const cmac_layout_t *L = &c->layout;
     const uint32_t K = (uint32_t)RLARM_CMAC_K;
-    uint32_t f[RLARM_INPUTS];
-    CTRL_UNROLL
-    for (int i = 0; i < RLARM_INPUTS; i++) {
-        int32_t v = (int32_t)((x[i] - L->lo[i]) * L->scale[i]);
-        v = v < 0 ? 0 : v;
-        f[i] = (uint32_t)(v > c->top[i] ? c->top[i] : v);
+    uint32_t h[RLARM_INPUTS / 2];
+    RLARM_UNROLL
+    for (int p = 0; p < RLARM_INPUTS / 2; p++) {
+        const int32_t v0 = (int32_t)((x[2 * p] - P->lo[2 * p]) * P->scale[2 * p]);
+        const int32_t v1 = (int32_t)((x[2 * p + 1] - P->lo[2 * p + 1]) * P->scale[2 * p + 1]);
+        h[p] = clamp_lanes(((uint32_t)v0 & 0xFFFFu) | (uint32_t)v1 << 16, P->top2[p]);
     }
-    CTRL_UNROLL
+    RLARM_UNROLL
     for (uint32_t k = 0; k < K; k++) {
         if (!hashed) {
-            uint32_t cell = k * L->cells;
-            CTRL_UNROLL
-            for (int i = 0; i < RLARM_INPUTS; i++)
-                cell += (f[i] + k) / K * L->stride[i];
-            tiles[k] = cell;
+            uint32_t acc = k * P->kcells;
+            RLARM_UNROLL
+            for (int p = 0; p < RLARM_INPUTS / 2; p++)
+                acc = dot_lanes((h[p] + k * 0x10001u) & LANE_ELEM, P->stride2[p], acc);
+            /* acc = K * cell exactly: scale it to cell * unit */
+            tiles[k] = unit >= K ? acc * (unit / K) : acc / (K / unit);
         } else {
             uint32_t e[RLARM_INPUTS];
-            CTRL_UNROLL
-            for (int i = 0; i < RLARM_INPUTS; i++)
-                e[i] = (f[i] + k) / K;
-            tiles[k] = cmac_hash(k, e) & (L->size - 1u);
+            RLARM_UNROLL
+            for (int p = 0; p < RLARM_INPUTS / 2; p++) {
+                const uint32_t t = h[p] + k * 0x10001u;
+                e[2 * p] = (t & 0xFFFFu) / K;
+                e[2 * p + 1] = (t >> 16) / K;
+            }
+            tiles[k] = (cmac_hash(k, e) & P->mask) * unit;
         }
     }
 }
 
 void ctrl_tiles(const ctrl_instance_t *c, const float x[RLARM_INPUTS], uint32_t tiles[RLARM_CMAC_K])
 {
-    if (c->layout.hashed)
-        tiles_fast(c, x, tiles, 1);
+    if (c->fast.hashed)
+        tiles_fast(&c->fast, x, tiles, 1, 1u);
     else
-        tiles_fast(c, x, tiles, 0);
+        tiles_fast(&c->fast, x, tiles, 0, 1u);
 }
 
-/* The greedy step for constant (i16, hashed): the compiler makes one
+/* A step whose sum (bits b) is beyond +/- torque_max or not finite: saturate, or
+ * fault when a sum is not finite (a corrupted table). */
+static uint32_t out_of_range(ctrl_instance_t *c, const uint32_t b[RLARM_JOINTS], float tau[RLARM_JOINTS])
+{
+    uint32_t bad = 0;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        bad |= (uint32_t)((b[j] << 1) >= 0xFF000000u); /* exponent all ones: inf or NaN */
+    if (bad)
+        return fault(c, CTRL_FAULT_TABLE, tau);
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        tau[j] = saturate(u2f(b[j]), c->lim.torque_max);
+    c->last_fault = 0;
+    return 0;
+}
+
+/* 1 when some sum (bits b) is beyond +/- torque_max, infinite or NaN: one
+ * integer compare each, the sign shifted out. */
+static inline int sat_or_bad(const ctrl_instance_t *c, const uint32_t b[RLARM_JOINTS])
+{
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        if ((b[j] << 1) > c->tmax2)
+            return 1;
+    return 0;
+}
+
+/* The greedy step for constant (i16, hashed) and layout P: the compiler makes one
  * straight-line body per fast path, with no run-time test of the format. */
 static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t *c,
+                                                                const ctrl_fast_t *P,
                                                                 const float x[RLARM_INPUTS],
                                                                 float tau[RLARM_JOINTS],
                                                                 int i16, int hashed)
 {
-    const ctrl_tables_t *tab = c->tab;
-    uint32_t tiles[RLARM_CMAC_K];
-    float t[RLARM_JOINTS];
+    uint32_t off[RLARM_CMAC_K], b[RLARM_JOINTS];
     c->steps++;
     const uint32_t flags = check_input(c, x);
     if (flags)
         return fault(c, flags, tau);
-    tiles_fast(c, x, tiles, hashed);
-    const float tmax = c->lim.torque_max;
-    uint32_t bad = 0;
-    CTRL_UNROLL
+    tiles_fast(P, x, off, hashed, i16 ? (uint32_t)sizeof(int16_t) : (uint32_t)sizeof(float));
+    RLARM_UNROLL
     for (int j = 0; j < RLARM_JOINTS; j++) {
-        const int f = RLARM_F_MU(j);
+        const char *w = (const char *)c->mu[j];
         float acc;
         if (i16) {
-            /* the exact int32 sum, one rounding, one product: never NaN (finite scale) */
-            const int16_t *w = tab->i16[f];
+            /* the exact int32 sum, one rounding, one product */
             int32_t sum = 0;
-            CTRL_UNROLL
+            RLARM_UNROLL
             for (int k = 0; k < RLARM_CMAC_K; k++)
-                sum += (int32_t)w[tiles[k]];
-            acc = (float)sum * tab->scale[f];
+                sum += (int32_t)*(const int16_t *)(const void *)(w + off[k]);
+            acc = (float)sum * c->mu_scale[j];
         } else {
             /* cmac_read's order and start value: bit-equal to the host */
-            const float *w = tab->f32[f];
             acc = 0.0f;
-            CTRL_UNROLL
+            RLARM_UNROLL
             for (int k = 0; k < RLARM_CMAC_K; k++)
-                acc += w[tiles[k]];
-            bad |= (uint32_t)!finite_f(acc); /* NaN or an overflowing sum: a bad table */
+                acc += *(const float *)(const void *)(w + off[k]);
         }
-        t[j] = saturate(acc, tmax);
+        b[j] = f2u(acc);
     }
-    if (bad)
-        return fault(c, CTRL_FAULT_TABLE, tau);
-    CTRL_UNROLL
+    if (sat_or_bad(c, b))
+        return out_of_range(c, b, tau);
+    RLARM_UNROLL
     for (int j = 0; j < RLARM_JOINTS; j++)
-        tau[j] = t[j];
+        tau[j] = u2f(b[j]);
     c->last_fault = 0;
     return 0;
 }
 
 uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS])
 {
+#if RLARM_CTRL_FIXED
+    /* only the exported format's path, its layout folded in */
+    return step_path(c, &ctrl_fixed, x, tau, RLARM_TABLES_FORMAT == CTRL_FMT_I16, RLARM_TABLES_HASHED);
+#else
     switch (c->path) {
     case 0u:
-        return step_path(c, x, tau, 0, 0);
+        return step_path(c, &c->fast, x, tau, 0, 0);
     case 1u:
-        return step_path(c, x, tau, 1, 0);
+        return step_path(c, &c->fast, x, tau, 1, 0);
     case 2u:
-        return step_path(c, x, tau, 0, 1);
+        return step_path(c, &c->fast, x, tau, 0, 1);
     default:
-        return step_path(c, x, tau, 1, 1);
+        return step_path(c, &c->fast, x, tau, 1, 1);
     }
+#endif
 }
 
 #if RLARM_CTRL_LEARN
