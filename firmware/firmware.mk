@@ -15,6 +15,7 @@
 # the port sees the board; only the port links the target's C library.
 
 FW          := $(BUILD)/fw
+CK          := $(FW)/ck
 ARM_PREFIX  ?= arm-none-eabi-
 ARM_CC      := $(ARM_PREFIX)gcc
 ARM_SIZE    := $(ARM_PREFIX)size
@@ -130,17 +131,62 @@ pil: $(BUILD)/rlarm $(FW_ELFS)
 	done
 
 # ---- benchmark --------------------------------------------------------------------
-# Instructions per step: qemu runs the f32 image with one guest instruction per
-# translation block and logs every block it executes (-singlestep -d exec,nochain);
-# tools/fw_report.py counts the logged instructions between the bench_begin and
-# bench_end markers around each ctrl_step call (exact, not sampled).
+# Instructions per greedy step, counted exactly: qemu runs a bench image
+# (tests/fw/bench_main.c: BENCH_STEPS steps at pseudo-random states in the accepted
+# box, then exit) with one guest instruction per translation block and logs every
+# block it executes (-singlestep -d exec,nochain); tools/fw_report.py counts the
+# logged instructions of each ctrl_step call between the bench_begin and bench_end
+# markers. Images: the direct float32 and int16 tables of EXPORT_TABLES, and
+# float32 and int16 tables hashed into 4,096 cells (BENCH_HASHED_TABLES, by default
+# the 10-cycle tables of make check: the count does not depend on the weights), on
+# Cortex-M4F at -O2 (the targets) and -Os, Cortex-M7 (qemu mps2-an500) and a
+# soft-float Cortex-M0 (qemu microbit). The PIL images' flash, RAM and stack are
+# checked against their budgets.
 BENCH_STEPS ?= 200
+BENCH_HASHED_TABLES ?= $(CK)/hashed/tables.bin
+BENCH_VARIANTS := f32 i16 hf32 hi16
+BENCH_CPUS     := m4 m4-Os m7 m0
+FW_EXPORT_hf32 := $(FW_EXPORT_f32)
+FW_EXPORT_hi16 := $(FW_EXPORT_i16)
+$(foreach v,hf32 hi16,$(eval $(call fw_export_rule,$(FW)/$(v),$(BENCH_HASHED_TABLES),$(FW_EXPORT_$(v)))))
+BENCH_ARCH_m4    := $(ARM_ARCH)
+BENCH_ARCH_m4-Os := $(ARM_ARCH) -Os
+BENCH_ARCH_m7    := -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
+BENCH_ARCH_m0    := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
+BENCH_QEMU_m4    := mps2-an386
+BENCH_QEMU_m4-Os := mps2-an386
+BENCH_QEMU_m7    := mps2-an500
+BENCH_QEMU_m0    := microbit
+BENCH_NAME_f32   := f32 direct
+BENCH_NAME_i16   := i16 direct
+BENCH_NAME_hf32  := f32 hashed 4096
+BENCH_NAME_hi16  := i16 hashed 4096
+# The issue's targets and aims, Cortex-M4F at -O2 (instructions per step).
+BENCH_GOAL_m4_f32  := --target 150 --aim 125
+BENCH_GOAL_m4_i16  := --target 135 --aim 115
+BENCH_GOAL_m4_hf32 := --target 200 --aim 160
+BENCH_SRC := $(FW_CORE_SRC) $(FW_PORT)/startup.c $(FW_PORT)/semihost.c tests/fw/bench_main.c
+# bench_rule CPU, VARIANT: $(FW)/bench/CPU/VARIANT/bench.elf (the arch flags come
+# after FW_CFLAGS, so that -Os overrides its -O2)
+define bench_rule
+$(FW)/bench/$(1)/$(2)/obj/%.o: %.c $(FW)/$(2)/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
+	@mkdir -p $$(dir $$@)
+	$(ARM_CC) $(FW_CFLAGS) $(BENCH_ARCH_$(1)) -DBENCH_STEPS=$(BENCH_STEPS)u -I$(FW)/$(2) -I$(FW_PORT) \
+	    -c $$< -o $$@
+$(FW)/bench/$(1)/$(2)/bench.elf: $(call obj,$(FW)/bench/$(1)/$(2)/obj,$(BENCH_SRC)) $(FW_PORT)/link.ld
+	$(ARM_CC) $(BENCH_ARCH_$(1)) -nostartfiles -T $(FW_PORT)/link.ld -Wl,--gc-sections \
+	    $$(filter %.o,$$^) -lm -lc -lgcc -o $$@
+endef
+$(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(eval $(call bench_rule,$(c),$(v)))))
+BENCH_ELFS := $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(FW)/bench/$(c)/$(v)/bench.elf))
+
 BENCH_EXTRA += bench-fw
-bench-fw: $(FW_ELFS) | deps-pil
-	@for v in $(FW_VARIANTS); do \
-	    $(PYTHON) tools/fw_report.py bench $(FW)/$$v --qemu $(QEMU_ARM) --steps $(BENCH_STEPS) \
-	        --format $$v || exit 1; \
-	done
+bench-fw: $(FW_ELFS) $(BENCH_ELFS) | deps-pil
+	@for v in $(FW_VARIANTS); do $(PYTHON) tools/fw_report.py budget $(FW)/$$v --format $$v || exit 1; done
+	@st=0; $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),\
+	    $(PYTHON) tools/fw_report.py bench $(FW)/bench/$(c)/$(v)/bench.elf --qemu $(QEMU_ARM) \
+	        --machine $(BENCH_QEMU_$(c)) --steps $(BENCH_STEPS) --label "$(c) $(BENCH_NAME_$(v))" \
+	        $(BENCH_GOAL_$(c)_$(v)) || st=1;)) exit $$st
 
 # ---- table-size study -------------------------------------------------------------
 # Case 2 trained into 20736 (direct), 16384, 8192 and 4096 cells; the greedy
@@ -167,7 +213,6 @@ tablesize: $(BUILD)/rlarm
 # ---- tests (make check) -------------------------------------------------------------
 # Small, quickly trained tables so that check does not depend on runs/: direct
 # Case 2 and a hashed 4096-cell table (collisions really happen).
-CK        := $(FW)/ck
 CK_CYCLES ?= 10
 $(CK)/direct/tables.bin: $(BUILD)/rlarm
 	@mkdir -p $(dir $@)

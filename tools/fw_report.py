@@ -1,21 +1,24 @@
 #!/usr/bin/env python3
 """fw_report - sizes, stack bound and instruction counts of a firmware image.
 
-    fw_report.py size  DIR            flash / RAM of DIR/rlarm_fw.elf, tables apart
-    fw_report.py stack DIR FUNC       worst-case stack of FUNC from the .ci call graphs
-    fw_report.py bench DIR --qemu Q   instructions per ctrl_step under qemu
+    fw_report.py size   DIR           flash / RAM of DIR/rlarm_fw.elf, tables apart
+    fw_report.py stack  DIR FUNC      worst-case stack of FUNC from the .ci call graphs
+    fw_report.py budget DIR           flash, RAM and stack of DIR/rlarm_fw.elf against the targets
+    fw_report.py bench  ELF --machine M [--target N --aim A]
+                                      instructions per ctrl_step of a bench image under qemu
 
 Stack: every object was compiled with -fstack-usage -fcallgraph-info=su, so each
 .ci file lists its functions' frames ("N bytes (static)") and their calls; the
 bound is the deepest path from FUNC (there is no recursion in the controller; an
 indirect or unknown callee is an error).
 
-Instructions: qemu-system-arm runs the image with -singlestep (one guest
-instruction per translation block) and -d exec,nochain (one log line per block
-executed), the host sends "B n" (n steps at pseudo-random states inside the
-accepted box); every logged PC between entering bench_begin and entering
-bench_end that lies in ctrl_step or a function it calls (the .ci call graph) is
-one executed instruction of the step, its return included.
+Instructions: qemu-system-arm runs the bench image (tests/fw/bench_main.c: n steps
+at pseudo-random states inside the accepted box, then exit) with -singlestep (one
+guest instruction per translation block) and -d exec,nochain (one log line per
+block executed); every logged PC between entering bench_begin and entering
+bench_end, except those of the calling loop (bench) and of bench_begin itself, is
+one executed instruction of the step: ctrl_step, its return included, and all it
+calls, library code (the Cortex-M0's soft float) too.
 """
 
 import argparse
@@ -26,9 +29,8 @@ import sys
 import tempfile
 
 ARM = "arm-none-eabi-"
-# Targets of the issue: greedy step instructions with float tables, flash of the
-# int16 Case 2 controller, RAM with stack without learning.
-TARGET_INSNS = 250
+# Targets of the PIL images: flash of the int16 Case 2 controller, RAM with stack
+# without learning (the step's instruction targets are bench's --target).
 TARGET_FLASH_I16 = 96 * 1024
 TARGET_RAM = 2 * 1024
 
@@ -129,31 +131,42 @@ def cmd_stack(a):
     return s
 
 
-def cmd_bench(a):
-    d = a.dir
-    elf = os.path.join(d, "rlarm_fw.elf")
+def cmd_budget(a):
+    """Flash, RAM and stack of the PIL image in DIR against the targets."""
+    z = sizes(a.dir)
+    frames, edges = callgraph(a.dir)
+    stack, _ = worst_stack(frames, edges, "ctrl_step")
+    print("%s: flash %d bytes (%.1f KB; tables %d), RAM %d bytes (.data %d + .bss %d + stack %d), "
+          "ctrl_step stack %d bytes, instance %d bytes" %
+          (a.format, z["flash"], z["flash"] / 1024, z["tables"], z["ram"], z["data"], z["bss"],
+           z["stack"], stack, z["ctrl"]))
+    bad = []
+    if a.format == "i16" and z["flash"] > TARGET_FLASH_I16:
+        bad.append("flash %d > %d" % (z["flash"], TARGET_FLASH_I16))
+    if z["ram"] > TARGET_RAM:
+        bad.append("RAM %d > %d" % (z["ram"], TARGET_RAM))
+    for b in bad:
+        print("%s: TARGET MISSED: %s" % (a.format, b))
+    return 1 if bad else 0
+
+
+def step_counts(elf, qemu, machine, steps):
+    """Instructions of each ctrl_step call of the bench image ELF under qemu."""
     syms = symbols(elf)
     begin = syms["bench_begin"][0] & ~1
     end = syms["bench_end"][0] & ~1
+    # the caller's glue and the opening marker's return are not the step's
+    glue = [((v[0] & ~1), (v[0] & ~1) + v[1]) for k, v in syms.items() if k in ("bench", "bench_begin")]
     with tempfile.TemporaryDirectory() as tmp:
         log = os.path.join(tmp, "exec.log")
-        cmd = [a.qemu, "-M", "mps2-an386", "-display", "none", "-monitor", "none", "-serial", "stdio",
+        cmd = [qemu, "-M", machine, "-display", "none", "-monitor", "none", "-serial", "null",
                "-semihosting-config", "enable=on,target=native", "-singlestep",
                "-d", "exec,nochain", "-D", log, "-kernel", elf]
-        inp = "B %x\nQ\n" % a.steps
-        r = subprocess.run(cmd, input=inp, capture_output=True, text=True, timeout=600)
-        if r.returncode != 0 or "BENCH" not in r.stdout:
-            raise SystemExit("fw_report: qemu failed (%d): %s %s" % (r.returncode, r.stdout, r.stderr))
+        r = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=600)
+        if r.returncode != 0:
+            raise SystemExit("fw_report: %s on %s failed (%d; 1 = ctrl_init refused the tables or "
+                             "a step faulted): %s" % (elf, machine, r.returncode, r.stderr[-500:]))
         pcre = re.compile(r"Trace \d+: 0x[0-9a-f]+ \[[0-9a-f]+/([0-9a-f]+)/")
-        # Only PCs inside the step's own call tree count (not the bench loop's glue).
-        frames, edges = callgraph(d)
-        tree, todo = set(), ["ctrl_step"]
-        while todo:
-            f = todo.pop()
-            if f not in tree:
-                tree.add(f)
-                todo.extend(edges.get(f, ()))
-        ranges = [(v[0] & ~1, (v[0] & ~1) + v[1]) for k, v in syms.items() if k in tree]
         counts, inside, n = [], False, 0
         with open(log) as fh:
             for line in fh:
@@ -166,33 +179,28 @@ def cmd_bench(a):
                 elif pc == end and inside:
                     counts.append(n)
                     inside = False
-                elif inside and any(lo <= pc < hi for lo, hi in ranges):
+                elif inside and not any(lo <= pc < hi for lo, hi in glue):
                     n += 1
-    if len(counts) != a.steps:
-        raise SystemExit("fw_report: counted %d steps, expected %d" % (len(counts), a.steps))
-    insns = counts
-    z = sizes(d)
-    frames, edges = callgraph(d)
-    stack, _ = worst_stack(frames, edges, "ctrl_step")
+    if len(counts) != steps:
+        raise SystemExit("fw_report: counted %d steps, expected %d" % (len(counts), steps))
+    return counts
+
+
+def cmd_bench(a):
+    insns = step_counts(a.elf, a.qemu, a.machine, a.steps)
+    z = sections(a.elf)
+    flash = z.get(".text", 0) + z.get(".ARM.exidx", 0) + z.get(".data", 0)
     mean = sum(insns) / len(insns)
-    ok_insn = max(insns) <= TARGET_INSNS
-    print("%s: ctrl_step instructions over %d steps: min %d mean %.1f max %d (target <= %d%s)" %
-          (a.format, len(insns), min(insns), mean, max(insns), TARGET_INSNS,
-           "" if a.format == "f32" else ", float tables only"))
-    print("%s: flash %d bytes (%.1f KB; tables %d), RAM %d bytes (.data %d + .bss %d + stack %d), "
-          "ctrl_step stack %d bytes, instance %d bytes" %
-          (a.format, z["flash"], z["flash"] / 1024, z["tables"], z["ram"], z["data"], z["bss"],
-           z["stack"], stack, z["ctrl"]))
-    bad = []
-    if a.format == "f32" and not ok_insn:
-        bad.append("instructions %d > %d" % (max(insns), TARGET_INSNS))
-    if a.format == "i16" and z["flash"] > TARGET_FLASH_I16:
-        bad.append("flash %d > %d" % (z["flash"], TARGET_FLASH_I16))
-    if z["ram"] > TARGET_RAM:
-        bad.append("RAM %d > %d" % (z["ram"], TARGET_RAM))
-    for b in bad:
-        print("%s: TARGET MISSED: %s" % (a.format, b))
-    return 1 if bad else 0
+    goal = ""
+    if a.target:
+        goal = " (target <= %d, aim %d)" % (a.target, a.aim) if a.aim else " (target <= %d)" % a.target
+    print("%-22s ctrl_step instructions over %d steps: min %d mean %.1f max %d%s%s; image flash %d bytes"
+          % (a.label + ":", len(insns), min(insns), mean, max(insns),
+             "" if min(insns) == max(insns) else " (NOT constant)", goal, flash))
+    if a.target and max(insns) > a.target:
+        print("%s: TARGET MISSED: instructions %d > %d" % (a.label, max(insns), a.target))
+        return 1
+    return 0
 
 
 def main():
@@ -203,16 +211,24 @@ def main():
     p = sub.add_parser("stack")
     p.add_argument("dir")
     p.add_argument("func")
-    p = sub.add_parser("bench")
+    p = sub.add_parser("budget")
     p.add_argument("dir")
-    p.add_argument("--qemu", default="qemu-system-arm")
-    p.add_argument("--steps", type=int, default=200)
     p.add_argument("--format", default="f32")
+    p = sub.add_parser("bench")
+    p.add_argument("elf")
+    p.add_argument("--qemu", default="qemu-system-arm")
+    p.add_argument("--machine", default="mps2-an386")
+    p.add_argument("--steps", type=int, default=200)
+    p.add_argument("--label", default="ctrl_step")
+    p.add_argument("--target", type=int, default=0, help="most instructions allowed (0: none)")
+    p.add_argument("--aim", type=int, default=0)
     a = ap.parse_args()
     if a.cmd == "size":
         cmd_size(a)
     elif a.cmd == "stack":
         cmd_stack(a)
+    elif a.cmd == "budget":
+        sys.exit(cmd_budget(a))
     else:
         sys.exit(cmd_bench(a))
 

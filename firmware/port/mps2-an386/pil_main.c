@@ -9,8 +9,6 @@
  *   "S x0 x1 x2 x3" -> ctrl_step(x)           <- "T tau0 tau1 flags"
  *   "L x0 x1 x2 x3 r t" -> ctrl_learn_step (learn builds only; t = 0|1 terminal)
  *   "R"             -> ctrl_reset             <- "OK"
- *   "B n"           -> n steps over built-in states, for instruction counting
- *                      (bench_begin / bench_end bracket them)   <- "BENCH n faults"
  *   "Q"             -> exit through semihosting (qemu ends with status 0)
  * Anything else <- "E".
  */
@@ -27,19 +25,6 @@ static ctrl_instance_t ctrl;
 /* The on-line learner's RAM table: every function, float, cell-major. */
 static float ram_w[RLARM_TABLES_SIZE * RLARM_FUNCS];
 #endif
-
-/* Bench markers: the instruction counter (tools/fw_icount.py) segments the
- * execution trace at these addresses. noinline so they exist. */
-void bench_begin(void) __attribute__((noinline));
-void bench_end(void) __attribute__((noinline));
-void bench_begin(void)
-{
-    __asm volatile("" ::: "memory");
-}
-void bench_end(void)
-{
-    __asm volatile("" ::: "memory");
-}
 
 static void put_hex(uint32_t v)
 {
@@ -120,24 +105,6 @@ static void reply_tau(const float tau[RLARM_JOINTS], uint32_t flags)
     uart_putc('\n');
 }
 
-/* n greedy steps at states spread over the accepted box (a 32-bit LCG). */
-static uint32_t bench(uint32_t n)
-{
-    uint32_t seed = 12345u, faults = 0;
-    float x[RLARM_INPUTS], tau[RLARM_JOINTS];
-    for (uint32_t s = 0; s < n; s++) {
-        for (int i = 0; i < RLARM_INPUTS; i++) {
-            seed = seed * 1664525u + 1013904223u;
-            const float u = (float)(seed >> 8) * (1.0f / 16777216.0f);
-            x[i] = ctrl.in_lo[i] + (ctrl.in_hi[i] - ctrl.in_lo[i]) * u;
-        }
-        bench_begin();
-        faults += ctrl_step(&ctrl, x, tau) != 0u;
-        bench_end();
-    }
-    return faults;
-}
-
 int main(void)
 {
     static char line[96];
@@ -189,13 +156,6 @@ int main(void)
         } else if (line[0] == 'R' && n == 0) {
             ctrl_reset(&ctrl);
             uart_puts("OK\n");
-        } else if (line[0] == 'B' && n == 1) {
-            const uint32_t faults = bench(v[0]);
-            uart_puts("BENCH ");
-            put_hex(v[0]);
-            uart_putc(' ');
-            put_hex(faults);
-            uart_putc('\n');
         } else if (line[0] == 'Q') {
             return 0;
         } else {

@@ -22,8 +22,11 @@ void Fault_Handler(void);
 
 void Reset_Handler(void)
 {
+#if defined(__ARM_FP)
+    /* (a soft-float build, as the Cortex-M0 benchmark's, has no FPU to enable) */
     CPACR |= 0xFu << 20; /* CP10, CP11 full access */
     __asm volatile("dsb\n\tisb" ::: "memory");
+#endif
     const uint32_t *src = __data_load;
     for (uint32_t *d = __data_start; d < __data_end;)
         *d++ = *src++;
