@@ -16,17 +16,30 @@
  *   2. the K tiles of x: the cells cmac_tiles (rlarm_cmac.h) gives, computed the
  *      short way: the fine cell f_i once per input by float-to-int truncation and
  *      an integer clamp to [0, K (q_i - 1)] (the same elements as cmac's
- *      floor-and-clamp for any u > -2^31; the validated box keeps |u| < 2^30),
- *      then element (f_i + k) / K of tiling k needs no clamp.
+ *      floor-and-clamp for any u > -2^31; ctrl_init requires the accepted box to
+ *      keep |u| < 2^15), then element (f_i + k) / K of tiling k needs no clamp.
+ *      Two inputs share a 32-bit word (16-bit lanes: halfword SIMD on Cortex-M4/M7,
+ *      the same integers in plain C elsewhere), so K must be a power of two and
+ *      K * q_i <= 2^15 (direct strides too below 2^15).
  *   3. mu_j = sum over the K tiles, in tiling order 0..K-1:
  *        float32 tables: acc = 0.0f; acc += mu_j[tile_k]  (cmac_read's order and
  *                        start, so host and MCU agree bit for bit);
  *        int16 tables:   mu_j = (float)(sum of the K int16 values as int32) * scale_j
  *                        (an exact integer sum, one rounding).
  *   4. tau_j = mu_j saturated to [-torque_max, +torque_max]; a non-finite mu_j
- *      (a corrupted table) gives tau = 0 and CTRL_FAULT_TABLE.
+ *      (a corrupted table) gives tau = 0 and CTRL_FAULT_TABLE. One integer compare
+ *      of the sum's bits finds all three cases; a step that saturates or faults
+ *      leaves the fast path there.
  * No allocation, no I/O, no data-dependent loop: every loop runs RLARM_INPUTS,
  * RLARM_CMAC_K or RLARM_JOINTS times.
+ *
+ * Two builds of the same code: on the host the layout and the format come from
+ * the descriptor at run time (one fast path per format and direct/hashed, chosen
+ * in ctrl_init); the firmware compiles with RLARM_CTRL_FIXED=1 and the generated
+ * rlarm_tables_gen.h on its include path, and ctrl.c then takes lo, K / width, q,
+ * the strides and the size as compile-time constants and compiles only the
+ * exported format's path. Its ctrl_init derives the layout from the descriptor
+ * as the host does and refuses (CTRL_E_BUILD) one that is not the compiled-in one.
  *
  * Int16 quantization (tools/rlarm_export.py and any C re-quantization agree on
  * every integer; all in IEEE double):
@@ -93,11 +106,12 @@
 
 /* Status codes: 0 for success, negative for errors. */
 #define CTRL_OK 0
-#define CTRL_E_LAYOUT (-1) /* cmac_layout_init refused lo, width, q or size */
+#define CTRL_E_LAYOUT (-1) /* cmac_layout_init refused lo, width, q or size, or some
+                              K * q_i (or a direct stride) exceeds the step's 2^15 lanes */
 #define CTRL_E_HASHED (-2) /* the descriptor's hashed flag disagrees with its layout */
 #define CTRL_E_FORMAT (-3) /* unknown format, or a mu table (or its scale) missing */
 #define CTRL_E_LIMITS (-4) /* a limit not finite, min > max, a bound not > 0, or so far
-                              outside the CMAC that its fine cell overflows 2^30 */
+                              outside the CMAC that its fine cell reaches +/-2^15 */
 #define CTRL_E_LEARN (-5)  /* learning needs all RLARM_FUNCS tables, or bad params */
 #define CTRL_E_BUILD (-6)  /* a firmware built for a fixed layout (RLARM_CTRL_FIXED) was given
                               tables of another layout or format */

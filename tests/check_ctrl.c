@@ -268,6 +268,21 @@ START_TEST(init_checks)
     l = lim;
     l.torque_max = 0.0f;
     ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
+    /* the step's lanes: fine cells of the accepted box in (-2^15, 2^15); Case 2's
+     * rate CMAC starts at -12 rad/s with 1 fine cell per rad/s */
+    l = lim;
+    l.rate_max = 32750.0f; /* fine cells -32738 .. 32762 */
+    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_OK);
+    l.rate_max = 32760.0f; /* the top one 32772 */
+    ck_assert_int_eq(ctrl_init(&c, &tf, &l), CTRL_E_LIMITS);
+    /* K * q <= 2^15 per input (a hashed layout, where q may be larger) */
+    t = tf;
+    t.size = 4096;
+    t.hashed = 1;
+    t.q[0] = 32768u / RLARM_CMAC_K;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
+    t.q[0]++;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_LAYOUT);
     ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
 }
 END_TEST

@@ -8,7 +8,9 @@
     every table value: float32 bit for bit, int16 equal to this tool's
     quantization and within half a step of the float; and the probe's
     controller gives numpy's CMAC read of mu (float: equal; int16: within K half
-    steps) at random states.
+    steps) at random states. The probe built as the firmware is
+    (RLARM_CTRL_FIXED: the header's layout compiled in) prints the same bits,
+    and its ctrl_init refuses descriptors of another layout or format.
  2. layout mismatch: headers made for another layout must NOT compile
     (tests/fw/layout_probe.c with arm-none-eabi-gcc): K = 8 tables against
     the K = 4 firmware, a size edited in the header, a pinned
@@ -66,13 +68,16 @@ def round_trip(tables_path, fmt, tmp):
     r = run([sys.executable, "tools/rlarm_export.py", tables_path, "-o",
              os.path.join(d, "rlarm_tables_gen.h"), "--format", fmt, "--functions", "mu,v"])
     check(r.returncode == 0, "export %s %s" % (tables_path, fmt))
-    exe = os.path.join(d, "probe")
-    r = run(["gcc"] + STRICT + ["-O2", "-I" + d, "tests/fw/export_probe.c",
-                                "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o", exe, "-lm"])
-    check(r.returncode == 0, "probe compiles with the %s header%s" % (
-        fmt, "" if r.returncode == 0 else "\n" + r.stderr[-2000:]))
-    if r.returncode:
-        return
+    exes = {}
+    for build, defs in (("run-time", []), ("fixed", ["-DRLARM_CTRL_FIXED=1"])):
+        exes[build] = os.path.join(d, "probe_" + build)
+        r = run(["gcc"] + STRICT + defs + ["-O2", "-I" + d, "tests/fw/export_probe.c",
+                                           "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o",
+                                           exes[build], "-lm"])
+        check(r.returncode == 0, "probe (%s layout) compiles with the %s header%s" % (
+            build, fmt, "" if r.returncode == 0 else "\n" + r.stderr[-2000:]))
+        if r.returncode:
+            return
     # random states inside the accepted box, and a few bad ones
     rng = random.Random(5)
     lo = np.array([0.6854, -100.0, -2.4562, -100.0], np.float32)
@@ -81,8 +86,17 @@ def round_trip(tables_path, fmt, tmp):
                    rng.uniform(-13, 13) if i % 2 else rng.uniform(lo[i], hi[i])
                    for i in range(4)] for _ in range(3000)], np.float32)
     text = "\n".join(" ".join("%08x" % v for v in f2u(x)) for x in X) + "\n"
-    r = run([exe], input=text)
+    r = run([exes["run-time"]], input=text)
     check(r.returncode == 0, "probe runs")
+    rf = run([exes["fixed"]], input=text)
+    fixed = rf.stdout.splitlines()
+    # the fixed build refuses descriptors of another layout or format (CTRL_E_BUILD = -6),
+    # and otherwise prints what the run-time build prints, bit for bit
+    refused = [l for l in fixed if l.startswith("refused")]
+    check(rf.returncode == 0 and refused == ["refused -6 -6 -6 -6 -6"] and
+          [l for l in fixed if not l.startswith("refused")] == r.stdout.splitlines(),
+          "%s %s: the fixed-layout build refuses 5 other layouts/formats (CTRL_E_BUILD) and equals "
+          "the run-time build at %d states (%s)" % (tables_path, fmt, len(X), refused))
     lines = r.stdout.splitlines()
     head = lines[0].split()
     check(int(head[1]) == t.size and int(head[2]) == t.hashed and

@@ -11,6 +11,9 @@ configuration as macros. Static assertions stop the build when the header does n
 match the firmware's rlarm_config.h (K, joints, capacity), when its layout is not
 self-consistent (direct size = K * prod(Q), hashed size a power of two), or when
 the build pins another layout with -DRLARM_EXPECT_LAYOUT_ID=0x....
+With RLARM_TABLES_LAYOUT_ONLY defined the header gives the layout's macros alone
+(RLARM_TABLES_LO, _SCALE = float32(K / width), _Q0.., _SIZE, _HASHED, _FORMAT):
+the firmware's controller (RLARM_CTRL_FIXED) compiles them in as constants.
 
 Int16 quantization, in IEEE double so that this tool and C agree on every integer:
     scale = max|w| / 32767 (1.0 for an all-zero table)

@@ -1,6 +1,10 @@
 /* export_probe.c - host probe of a generated tables header (tools/fw_check.py):
  * prints the descriptor and every table value, then, for each state read from
- * stdin (four hex float words per line), the controller's torques and flags. */
+ * stdin (four hex float words per line), the controller's torques and flags.
+ * Built with -DRLARM_CTRL_FIXED=1 (ctrl.c then takes the header's layout as
+ * constants, as on the MCU) it first prints ctrl_init's status for copies of the
+ * descriptor with one field of the layout or the format changed: each must be
+ * refused. */
 #include <stdio.h>
 #include <string.h>
 
@@ -35,6 +39,30 @@ int main(void)
     ctrl_instance_t c;
     ctrl_limits_t lim;
     ctrl_limits_default(&lim);
+#if RLARM_CTRL_FIXED
+    {
+        ctrl_tables_t m[5];
+        for (int n = 0; n < 5; n++)
+            m[n] = *t;
+        m[0].lo[1] = m[0].lo[1] + 0.25f;
+        m[1].width[2] = m[1].width[2] * 2.0f;
+        m[2].q[3] = m[2].q[3] - 1u;
+        m[2].size = t->hashed ? t->size : t->size / t->q[3] * (t->q[3] - 1u);
+        m[3].size = 1024u; /* hashed into fewer cells */
+        m[3].hashed = 1u;
+        /* the other format, with its pointers and scales in place */
+        m[4].format = t->format == CTRL_FMT_F32 ? CTRL_FMT_I16 : CTRL_FMT_F32;
+        for (int f = 0; f < RLARM_FUNCS; f++) {
+            m[4].f32[f] = (const float *)(const void *)t->i16[f];
+            m[4].i16[f] = (const int16_t *)(const void *)t->f32[f];
+            m[4].scale[f] = 1.0f;
+        }
+        printf("refused");
+        for (int n = 0; n < 5; n++)
+            printf(" %d", ctrl_init(&c, &m[n], &lim));
+        putchar('\n');
+    }
+#endif
     if (ctrl_init(&c, t, &lim) != CTRL_OK) {
         puts("init failed");
         return 1;
