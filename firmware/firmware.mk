@@ -37,6 +37,9 @@ FW_CORE_SRC  := firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.
                 firmware/core/reward.c firmware/ctrl/ctrl.c
 FW_PORT_SRC  := $(FW_PORT)/startup.c $(FW_PORT)/semihost.c $(FW_PORT)/uart.c $(FW_PORT)/pil_main.c
 RV_PORT      := firmware/port/riscv-virt
+# Every firmware object depends on the public headers and the ports' (the
+# instance's layout, the config): a changed header rebuilds all of them.
+FW_HDRS      := $(wildcard include/*.h $(FW_PORT)/*.h $(RV_PORT)/include/*.h)
 
 # What gets exported: the tables of the last `make train`, the mu tables only
 # (EXPORT_FUNCS=mu,v adds V for monitoring; the learn image takes all five).
@@ -77,7 +80,7 @@ export: $(foreach v,$(FW_VARIANTS),$(FW)/$(v)/rlarm_tables_gen.h)
 # fw_image NAME, DIR, EXTRA_DEFS: DIR/rlarm_fw.{elf,bin,map}; every object keeps its
 # -fstack-usage (.su) and call graph (.ci) beside it for the stack bound.
 define fw_image_rule
-$(2)/obj/%.o: %.c $(2)/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
+$(2)/obj/%.o: %.c $(2)/rlarm_tables_gen.h $(FW_HDRS) firmware/firmware.mk | deps-firmware
 	@mkdir -p $$(dir $$@)
 	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) $(3) -I$(2) -I$(FW_PORT) -fstack-usage \
 	    -fcallgraph-info=su -c $$< -o $$@
@@ -105,7 +108,7 @@ firmware-learn: $(FW)/learn/rlarm_fw.elf
 	$(PYTHON) tools/fw_report.py stack $(FW)/learn ctrl_learn_step
 
 # ---- RISC-V: the same freestanding sources, compile and link only ----------------
-$(FW)/rv/obj/%.o: %.c $(FW)/f32/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
+$(FW)/rv/obj/%.o: %.c $(FW)/f32/rlarm_tables_gen.h $(FW_HDRS) firmware/firmware.mk | deps-firmware
 	@mkdir -p $(dir $@)
 	$(RV_CC) $(RV_ARCH) $(FW_CFLAGS) -I$(FW)/f32 -isystem $(RV_PORT)/include -c $< -o $@
 $(FW)/rv/obj/start.o: $(RV_PORT)/start.S | deps-firmware
@@ -169,7 +172,7 @@ BENCH_SRC := $(FW_CORE_SRC) $(FW_PORT)/startup.c $(FW_PORT)/semihost.c tests/fw/
 # bench_rule CPU, VARIANT: $(FW)/bench/CPU/VARIANT/bench.elf (the arch flags come
 # after FW_CFLAGS, so that -Os overrides its -O2)
 define bench_rule
-$(FW)/bench/$(1)/$(2)/obj/%.o: %.c $(FW)/$(2)/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
+$(FW)/bench/$(1)/$(2)/obj/%.o: %.c $(FW)/$(2)/rlarm_tables_gen.h $(FW_HDRS) firmware/firmware.mk | deps-firmware
 	@mkdir -p $$(dir $$@)
 	$(ARM_CC) $(FW_CFLAGS) $(BENCH_ARCH_$(1)) -DBENCH_STEPS=$(BENCH_STEPS)u -I$(FW)/$(2) -I$(FW_PORT) \
 	    -c $$< -o $$@
@@ -238,7 +241,7 @@ XT_PORT  := $(FW_PORT)/startup.c $(FW_PORT)/semihost.c tests/fw/xtarget_main.c
 $(XT)/xtarget_host: $(XT_CORE) tests/fw/xtarget_host.c tests/fw/xtarget.h firmware/firmware.mk
 	@mkdir -p $(dir $@)
 	$(CC) $(CORE_WARN) $(FPFLAGS) $(OPT) -Iinclude -Itests/fw $(filter %.c,$^) -o $@ -lm
-$(XT)/obj/%.o: %.c tests/fw/xtarget.h firmware/firmware.mk | deps-firmware
+$(XT)/obj/%.o: %.c tests/fw/xtarget.h $(FW_HDRS) firmware/firmware.mk | deps-firmware
 	@mkdir -p $(dir $@)
 	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) -Itests/fw -I$(FW_PORT) -c $< -o $@
 $(XT)/xtarget.elf: $(call obj,$(XT)/obj,$(XT_CORE) $(XT_PORT)) $(FW_PORT)/link.ld

@@ -171,7 +171,7 @@ typedef struct {
     float in_lo[RLARM_INPUTS]; /* accepted lower bound of input i (from lim) */
     float in_hi[RLARM_INPUTS]; /* accepted upper bound of input i (from lim) */
     float in_mid[RLARM_INPUTS];    /* (in_lo + in_hi) / 2: centre of the accepted range */
-    uint32_t in_half[RLARM_INPUTS]; /* bits of (in_hi - in_lo) / 2, the half-width */
+    uint32_t in_half2[RLARM_INPUTS]; /* bits of (in_hi - in_lo) / 2, the half-width, shifted left by 1 */
     uint32_t tmax2;             /* bits of torque_max shifted left by 1 */
     uint32_t path;              /* fast path of the step: bit 0 int16, bit 1 hashed */
     uint32_t steps;           /* steps since reset */

@@ -188,7 +188,7 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         if (!(u0 > -32768.0f && u1 < 32768.0f))
             return CTRL_E_LIMITS;
         c->in_mid[i] = 0.5f * (c->in_lo[i] + c->in_hi[i]);
-        c->in_half[i] = f2u(0.5f * (c->in_hi[i] - c->in_lo[i]));
+        c->in_half2[i] = f2u(0.5f * (c->in_hi[i] - c->in_lo[i])) << 1;
     }
 #if RLARM_CTRL_LEARN
     c->w = NULL;
@@ -218,19 +218,20 @@ static uint32_t input_fault(const float x[RLARM_INPUTS])
     return nonfinite ? CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE : CTRL_FAULT_RANGE;
 }
 
-/* The fault flags of input x. Fast path: for each input, the bits of |x - centre|
- * (the sign cleared) minus those of the half-width, as a signed integer: for
- * non-negative floats the bit order is the numeric order, and NaN and infinity lie
- * above every finite half-width, so the difference is negative for exactly the x
- * that are not finite or have |x - centre| > half-width (float arithmetic); the
- * inputs' differences ORed, one sign test. */
+/* The fault flags of input x. Fast path: for each input, the bits of x - centre
+ * shifted left by one (the sign dropped) compared as an unsigned integer with the
+ * half-width's, shifted the same: for non-negative floats the bit order is the
+ * numeric order, and NaN and infinity lie above every finite half-width, so one
+ * integer compare accepts exactly the finite x with |x - centre| <= half-width
+ * (float arithmetic). A good input passes every compare: the fast path is the same
+ * instructions for every accepted x. */
 static inline uint32_t check_input(const ctrl_instance_t *c, const float x[RLARM_INPUTS])
 {
-    uint32_t out = 0;
+    int ok = 1;
     RLARM_UNROLL
     for (int i = 0; i < RLARM_INPUTS; i++)
-        out |= c->in_half[i] - (f2u(x[i] - c->in_mid[i]) & 0x7FFFFFFFu);
-    return out >> 31 ? input_fault(x) : 0u;
+        ok = ok && (f2u(x[i] - c->in_mid[i]) << 1) <= c->in_half2[i];
+    return ok ? 0u : input_fault(x);
 }
 
 /* Saturate a torque to [-tmax, tmax]; NaN passes through (the callers test it). */
@@ -271,13 +272,21 @@ static inline uint32_t clamp_lanes(uint32_t h, uint32_t top)
 #endif
 }
 
-/* acc + the sum of the two lane products of a and b (lanes below 2^15). */
-static inline uint32_t dot_lanes(uint32_t a, uint32_t b, uint32_t acc)
+/* The sum of the two lane products of a and b (lanes below 2^15); plus acc. */
+static inline uint32_t dot_lanes(uint32_t a, uint32_t b)
+{
+#if CTRL_SIMD32
+    return (uint32_t)__smuad((int16x2_t)a, (int16x2_t)b);
+#else
+    return (a & 0xFFFFu) * (b & 0xFFFFu) + (a >> 16) * (b >> 16);
+#endif
+}
+static inline uint32_t dot_lanes_acc(uint32_t a, uint32_t b, uint32_t acc)
 {
 #if CTRL_SIMD32
     return (uint32_t)__smlad((int16x2_t)a, (int16x2_t)b, (int32_t)acc);
 #else
-    return acc + (a & 0xFFFFu) * (b & 0xFFFFu) + (a >> 16) * (b >> 16);
+    return acc + dot_lanes(a, b);
 #endif
 }
 
@@ -286,8 +295,8 @@ static inline uint32_t dot_lanes(uint32_t a, uint32_t b, uint32_t acc)
  * go side by side in one word, clamped to K * (q - 1), the first fine cell of the
  * last element: every tiling k then takes the element (f + k) / K <= q - 1 with no
  * further clamp, the same elements as cmac_tiles' min((f + k) / K, q - 1) on its f
- * clamped to K * q - 1. Direct: the cell as the dot product of the lanes
- * K * element with the lanes of the strides, plus k * cells, all times K. */
+ * clamped to K * q - 1. Direct: K times the cell, as k * K * cells plus the dot
+ * product of the lanes K * element with the lanes of the strides. */
 static inline __attribute__((always_inline)) void tiles_fast(const ctrl_fast_t *P,
                                                              const float x[RLARM_INPUTS],
                                                              uint32_t tiles[RLARM_CMAC_K],
@@ -304,10 +313,11 @@ static inline __attribute__((always_inline)) void tiles_fast(const ctrl_fast_t *
     RLARM_UNROLL
     for (uint32_t k = 0; k < K; k++) {
         if (!hashed) {
-            uint32_t acc = k * P->kcells;
+            const uint32_t e0 = (h[0] + k * 0x10001u) & LANE_ELEM;
+            uint32_t acc = k ? dot_lanes_acc(e0, P->stride2[0], k * P->kcells) : dot_lanes(e0, P->stride2[0]);
             RLARM_UNROLL
-            for (int p = 0; p < RLARM_INPUTS / 2; p++)
-                acc = dot_lanes((h[p] + k * 0x10001u) & LANE_ELEM, P->stride2[p], acc);
+            for (int p = 1; p < RLARM_INPUTS / 2; p++)
+                acc = dot_lanes_acc((h[p] + k * 0x10001u) & LANE_ELEM, P->stride2[p], acc);
             /* acc = K * cell exactly: scale it to cell * unit */
             tiles[k] = unit >= K ? acc * (unit / K) : acc / (K / unit);
         } else {
