@@ -67,7 +67,7 @@ void cmac_tiles(const cmac_layout_t *L, const float x[RLARM_INPUTS],
 
 /* The hash of tiling k's elements (see above); unmasked. Defined here, inline, so
  * that the controller's straight-line step inlines it too. */
-static inline uint32_t cmac_hash(uint32_t k, const uint32_t elem[RLARM_INPUTS])
+static RLARM_ALWAYS_INLINE uint32_t cmac_hash(uint32_t k, const uint32_t elem[RLARM_INPUTS])
 {
     uint32_t h = 2166136261u;
     h = (h ^ k) * 16777619u;

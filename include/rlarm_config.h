@@ -61,6 +61,12 @@
 #else
 #define RLARM_UNROLL
 #endif
+/* Inline even at -Os (the step's helpers, whose constants fold only when inlined). */
+#if defined(__GNUC__)
+#define RLARM_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define RLARM_ALWAYS_INLINE inline
+#endif
 
 /* C99 static assertion (negative array size on failure), as nanopb's pb.h. */
 #define RLARM_STATIC_ASSERT(cond, name) typedef char rlarm_static_assert_##name[(cond) ? 1 : -1]

@@ -297,10 +297,9 @@ static inline uint32_t dot_lanes_acc(uint32_t a, uint32_t b, uint32_t acc)
  * further clamp, the same elements as cmac_tiles' min((f + k) / K, q - 1) on its f
  * clamped to K * q - 1. Direct: K times the cell, as k * K * cells plus the dot
  * product of the lanes K * element with the lanes of the strides. */
-static inline __attribute__((always_inline)) void tiles_fast(const ctrl_fast_t *P,
-                                                             const float x[RLARM_INPUTS],
-                                                             uint32_t tiles[RLARM_CMAC_K],
-                                                             int hashed, uint32_t unit)
+static RLARM_ALWAYS_INLINE void tiles_fast(const ctrl_fast_t *P, const float x[RLARM_INPUTS],
+                                           uint32_t tiles[RLARM_CMAC_K], int hashed,
+                                           uint32_t unit)
 {
     const uint32_t K = (uint32_t)RLARM_CMAC_K;
     uint32_t h[RLARM_INPUTS / 2];
@@ -368,11 +367,9 @@ static inline int sat_or_bad(const ctrl_instance_t *c, const uint32_t b[RLARM_JO
 
 /* The greedy step for constant (i16, hashed) and layout P: the compiler makes one
  * straight-line body per fast path, with no run-time test of the format. */
-static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t *c,
-                                                                const ctrl_fast_t *P,
-                                                                const float x[RLARM_INPUTS],
-                                                                float tau[RLARM_JOINTS],
-                                                                int i16, int hashed)
+static RLARM_ALWAYS_INLINE uint32_t step_path(ctrl_instance_t *c, const ctrl_fast_t *P,
+                                              const float x[RLARM_INPUTS],
+                                              float tau[RLARM_JOINTS], int i16, int hashed)
 {
     uint32_t off[RLARM_CMAC_K], b[RLARM_JOINTS];
     c->steps++;
