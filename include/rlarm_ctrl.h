@@ -22,8 +22,10 @@
  *      the same integers in plain C elsewhere), so K must be a power of two and
  *      K * q_i <= 2^15 (direct strides too below 2^15).
  *   3. mu_j = sum over the K tiles, in tiling order 0..K-1:
- *        float32 tables: acc = 0.0f; acc += mu_j[tile_k]  (cmac_read's order and
- *                        start, so host and MCU agree bit for bit);
+ *        float32 tables: acc = mu_j[tile_0]; acc += mu_j[tile_k], k = 1..K-1
+ *                        (cmac_read's order, so host and MCU agree bit for bit;
+ *                        cmac_read starts from 0.0f, which differs only when all K
+ *                        weights are -0: -0 here, +0 there);
  *        int16 tables:   mu_j = (float)(sum of the K int16 values as int32) * scale_j
  *                        (an exact integer sum, one rounding).
  *   4. tau_j = mu_j saturated to [-torque_max, +torque_max]; a non-finite mu_j

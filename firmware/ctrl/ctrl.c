@@ -389,10 +389,11 @@ static RLARM_ALWAYS_INLINE uint32_t step_path(ctrl_instance_t *c, const ctrl_fas
                 sum += (int32_t)*(const int16_t *)(const void *)(w + off[k]);
             acc = (float)sum * c->mu_scale[j];
         } else {
-            /* cmac_read's order and start value: bit-equal to the host */
-            acc = 0.0f;
+            /* cmac_read's order; from the first weight, not from 0.0f + it, which
+             * differs only in a sum of negative zeros (-0 here, +0 there) */
+            acc = *(const float *)(const void *)(w + off[0]);
             RLARM_UNROLL
-            for (int k = 0; k < RLARM_CMAC_K; k++)
+            for (int k = 1; k < RLARM_CMAC_K; k++)
                 acc += *(const float *)(const void *)(w + off[k]);
         }
         b[j] = f2u(acc);
