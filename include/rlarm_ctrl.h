@@ -16,17 +16,32 @@
  *   2. the K tiles of x: the cells cmac_tiles (rlarm_cmac.h) gives, computed the
  *      short way: the fine cell f_i once per input by float-to-int truncation and
  *      an integer clamp to [0, K (q_i - 1)] (the same elements as cmac's
- *      floor-and-clamp for any u > -2^31; the validated box keeps |u| < 2^30),
- *      then element (f_i + k) / K of tiling k needs no clamp.
+ *      floor-and-clamp for any u > -2^31; ctrl_init requires the accepted box to
+ *      keep |u| < 2^15), then element (f_i + k) / K of tiling k needs no clamp.
+ *      Two inputs share a 32-bit word (16-bit lanes: halfword SIMD on Cortex-M4/M7,
+ *      the same integers in plain C elsewhere), so K must be a power of two and
+ *      K * q_i <= 2^15 (direct strides too below 2^15).
  *   3. mu_j = sum over the K tiles, in tiling order 0..K-1:
- *        float32 tables: acc = 0.0f; acc += mu_j[tile_k]  (cmac_read's order and
- *                        start, so host and MCU agree bit for bit);
+ *        float32 tables: acc = mu_j[tile_0]; acc += mu_j[tile_k], k = 1..K-1
+ *                        (cmac_read's order, so host and MCU agree bit for bit;
+ *                        cmac_read starts from 0.0f, which differs only when all K
+ *                        weights are -0: -0 here, +0 there);
  *        int16 tables:   mu_j = (float)(sum of the K int16 values as int32) * scale_j
  *                        (an exact integer sum, one rounding).
  *   4. tau_j = mu_j saturated to [-torque_max, +torque_max]; a non-finite mu_j
- *      (a corrupted table) gives tau = 0 and CTRL_FAULT_TABLE.
+ *      (a corrupted table) gives tau = 0 and CTRL_FAULT_TABLE. One integer compare
+ *      of the sum's bits finds all three cases; a step that saturates or faults
+ *      leaves the fast path there.
  * No allocation, no I/O, no data-dependent loop: every loop runs RLARM_INPUTS,
  * RLARM_CMAC_K or RLARM_JOINTS times.
+ *
+ * Two builds of the same code: on the host the layout and the format come from
+ * the descriptor at run time (one fast path per format and direct/hashed, chosen
+ * in ctrl_init); the firmware compiles with RLARM_CTRL_FIXED=1 and the generated
+ * rlarm_tables_gen.h on its include path, and ctrl.c then takes lo, K / width, q,
+ * the strides and the size as compile-time constants and compiles only the
+ * exported format's path. Its ctrl_init derives the layout from the descriptor
+ * as the host does and refuses (CTRL_E_BUILD) one that is not the compiled-in one.
  *
  * Int16 quantization (tools/rlarm_export.py and any C re-quantization agree on
  * every integer; all in IEEE double):
@@ -51,6 +66,12 @@
 
 #ifndef RLARM_CTRL_LEARN
 #define RLARM_CTRL_LEARN 0
+#endif
+/* 1: the firmware's build, whose ctrl.c takes the layout and format from the
+ * generated rlarm_tables_gen.h (on its include path) and compiles only that path of
+ * the step; 0: the layout and format come at run time from the descriptor. */
+#ifndef RLARM_CTRL_FIXED
+#define RLARM_CTRL_FIXED 0
 #endif
 #if RLARM_CTRL_LEARN
 #include "rlarm_agent.h"
@@ -88,14 +109,17 @@
 
 /* Status codes: 0 for success, negative for errors. */
 #define CTRL_OK 0
-#define CTRL_E_LAYOUT (-1) /* cmac_layout_init refused lo, width, q or size */
+#define CTRL_E_LAYOUT (-1) /* cmac_layout_init refused lo, width, q or size, or some
+                              K * q_i (or a direct stride) exceeds the step's 2^15 lanes */
 #define CTRL_E_HASHED (-2) /* the descriptor's hashed flag disagrees with its layout */
 #define CTRL_E_FORMAT (-3) /* unknown format, or a mu table (or its scale) missing */
 #define CTRL_E_LIMITS (-4) /* a limit not finite, min > max, a bound not > 0, or so far
-                              outside the CMAC that its fine cell overflows 2^30 */
+                              outside the CMAC that its fine cell reaches +/-2^15 */
 #define CTRL_E_LEARN (-5)  /* learning needs all RLARM_FUNCS tables, or bad params */
 #define CTRL_E_CRC (-6)    /* the arrays' CRC-32 is not the descriptor's crc32: corrupted
                               flash (or tables edited after export) */
+#define CTRL_E_BUILD (-7)  /* a firmware built for a fixed layout (RLARM_CTRL_FIXED) was given
+                              tables of another layout or format */
 
 /* Fault flags of one step (ORed; 0 = a good step). A step with any flag outputs 0 Nm. */
 #define CTRL_FAULT_NONFINITE 0x1u /* some input is NaN or infinite */
@@ -128,18 +152,37 @@ typedef struct {
     float torque_max;           /* output saturation, Nm */
 } ctrl_limits_t;
 
+/* The layout as the step uses it, two inputs per 32-bit word: input 2p in the low
+ * 16-bit lane, input 2p+1 in the high one (both lanes non-negative and < 2^15, so
+ * that halfword SIMD arithmetic, or the same in plain C, computes all of them at
+ * once). ctrl_init derives it from the descriptor; a firmware built with
+ * RLARM_CTRL_FIXED=1 has it as constants of the generated tables header, and its
+ * ctrl_init refuses (CTRL_E_BUILD) a descriptor that derives anything else. */
+typedef struct {
+    float lo[RLARM_INPUTS];               /* CMAC lower bound of input i */
+    float scale[RLARM_INPUTS];            /* K / width[i] */
+    uint32_t top2[RLARM_INPUTS / 2];      /* lanes K * (q_i - 1): the last element's first fine cell */
+    uint32_t stride2[RLARM_INPUTS / 2];   /* lanes stride_i (direct; 0 when hashed) */
+    uint32_t kcells;                      /* K * cells of one tiling (direct; 0 when hashed) */
+    uint32_t mask;                        /* size - 1 (hashed; 0 when direct) */
+    uint32_t hashed;                      /* 1 when hashed */
+    uint32_t format;                      /* CTRL_FMT_F32 or CTRL_FMT_I16 */
+} ctrl_fast_t;
+
 /* The controller; the caller owns it and the tables it points to. */
 typedef struct {
     cmac_layout_t layout;     /* the CMAC, from the descriptor */
+    ctrl_fast_t fast;         /* the step's packed layout, from the descriptor */
     const ctrl_tables_t *tab; /* the tables */
+    const void *mu[RLARM_JOINTS];   /* the mu table of joint j (float or int16, as tab->format) */
+    float mu_scale[RLARM_JOINTS];   /* int16: the value of one unit of mu_j's table */
     ctrl_limits_t lim;        /* limits, checked */
     float in_lo[RLARM_INPUTS]; /* accepted lower bound of input i (from lim) */
     float in_hi[RLARM_INPUTS]; /* accepted upper bound of input i (from lim) */
-    float in_mid[RLARM_INPUTS];   /* (in_lo + in_hi) / 2: centre of the accepted range */
-    uint32_t in_half_bits[RLARM_INPUTS]; /* bits of (in_hi - in_lo) / 2, the half-width */
+    float in_mid[RLARM_INPUTS];    /* (in_lo + in_hi) / 2: centre of the accepted range */
+    uint32_t in_half2[RLARM_INPUTS]; /* bits of (in_hi - in_lo) / 2, the half-width, shifted left by 1 */
+    uint32_t tmax2;             /* bits of torque_max shifted left by 1 */
     uint32_t path;              /* fast path of the step: bit 0 int16, bit 1 hashed */
-    int32_t top[RLARM_INPUTS];  /* K * (q_i - 1): first fine cell of input i's last element */
-    uint32_t qm[RLARM_INPUTS];  /* q_i - 1: the last element of input i */
     uint32_t steps;           /* steps since reset */
     uint32_t faults;          /* faulted steps since reset */
     uint32_t last_fault;      /* CTRL_FAULT_* flags of the latest step */
@@ -189,7 +232,7 @@ float ctrl_quantize_i16(const float *w, uint32_t stride, uint32_t n, int16_t *q)
 
 #if RLARM_CTRL_LEARN
 /* The seed of the exploration noise of the processor-in-the-loop learn images
- * (firmware/port/.../pil_main.c) and of their host reference (`rlarm pil --learn`). */
+ * (firmware/pil/pil.c) and of their host reference (`rlarm pil --learn`). */
 #define CTRL_LEARN_SEED 1u
 
 /* Start on-line learning: copy every function of the tables (all RLARM_FUNCS must
