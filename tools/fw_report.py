@@ -1,27 +1,32 @@
 #!/usr/bin/env python3
-"""fw_report - sizes, stack bound and instruction counts of a firmware image.
+"""fw_report - sizes, stack bound, instruction and cycle counts of a firmware image.
 
-    fw_report.py size  DIR            flash / RAM of DIR/rlarm_fw.elf, tables apart
-    fw_report.py stack DIR FUNC       worst-case stack of FUNC from the .ci call graphs
-    fw_report.py bench DIR --qemu Q [--machine M]
-                                      instructions per ctrl_step under qemu -M M
-                                      (mps2-an386, netduinoplus2, virt); on
-                                      netduinoplus2 also the estimated STM32F405
-                                      cycles, on virt also minstret
+    fw_report.py size    DIR          flash / RAM of DIR/rlarm_fw.elf, tables apart
+    fw_report.py stack   DIR FUNC     worst-case stack of FUNC from the .ci call graphs
+    fw_report.py budget  DIR          flash, RAM and stack of DIR/rlarm_fw.elf against the targets
+    fw_report.py bench   ELF --machine M [--target N --aim A] [--f405 HEADER]
+                                      instructions per ctrl_step of a bench image under qemu;
+                                      with --f405 also the estimated STM32F405 cycles
+    fw_report.py counter ELF --qemu Q --machine M
+                                      the port's counter around each step of a PIL image's
+                                      "B n" command (minstret on RISC-V virt)
 
 Stack: every object was compiled with -fstack-usage -fcallgraph-info=su, so each
 .ci file lists its functions' frames ("N bytes (static)") and their calls; the
 bound is the deepest path from FUNC (there is no recursion in the controller; an
 indirect or unknown callee is an error).
 
-Instructions: qemu-system-arm runs the image with -singlestep (one guest
-instruction per translation block) and -d exec,nochain (one log line per block
-executed), the host sends "B n" (n steps at pseudo-random states inside the
-accepted box); every logged PC between entering bench_begin and entering
-bench_end that lies in ctrl_step or a function it calls (the .ci call graph) is
-one executed instruction of the step, its return included.
+Instructions: qemu-system-arm runs the bench image (tests/fw/bench_main.c: n steps
+of firmware/pil/bench.c's bench_run at pseudo-random states inside the accepted
+box, then exit) with -singlestep (one guest instruction per translation block) and
+-d exec,nochain (one log line per block executed); every logged PC between
+entering bench_begin and entering bench_end, except those of the calling loop
+(bench_run) and of bench_begin itself, is one executed instruction of the step:
+ctrl_step, its return included, and all it calls, library code (the Cortex-M0's
+soft float) too.
 
-Cycles on the STM32F405 at 168 MHz (netduinoplus2 images): an ESTIMATE, because
+Cycles on the STM32F405 at 168 MHz (--f405, on the Cortex-M4F -O2 bench image:
+the same ctrl_step code and flags as the STM32F405 image's): an ESTIMATE, because
 qemu is not cycle-accurate and does not model the DWT (CYCCNT reads 0 there).
 The traced instructions of the longest step are costed with the Cortex-M4
 Technical Reference Manual's cycle counts (r0p1, 3.3.1; FPU 7.2.3): data
@@ -34,6 +39,13 @@ and literal pools in the ART caches, every table read (K per joint, random
 cells) a miss. The high one: P = 3, every literal load and every 16-byte code
 line of the step a miss as well (a cold cache, as after the main loop has run
 other code between two ticks).
+
+Counter: the PIL image (firmware/pil/pil.c) runs under qemu and the host sends
+"B n": the reply has the least and most difference of the port's counter
+(board_counter) around each of the n steps, the two counter reads and the marker
+calls included. On RISC-V virt with -icount shift=0 it is minstret, the retired
+instructions; a Cortex-M image reads DWT CYCCNT, which qemu leaves at 0 (on a real
+part: cycles).
 """
 
 import argparse
@@ -45,15 +57,12 @@ import tempfile
 
 ARM = "arm-none-eabi-"
 RV = "riscv64-unknown-elf-"
-# qemu machine -> (qemu options, tools prefix)
-MACHINES = {"mps2-an386": (["-M", "mps2-an386"], ARM),
-            "netduinoplus2": (["-M", "netduinoplus2"], ARM),
-            "virt": (["-M", "virt", "-bios", "none", "-icount", "shift=0"], RV)}
+# qemu machine options beyond -M (virt: no firmware, minstret counting instructions)
+MACHINE_OPTS = {"virt": ["-bios", "none", "-icount", "shift=0"]}
 F405_HZ = 168e6
 F405_WS = 5
-# Targets of the issue: greedy step instructions with float tables, flash of the
-# int16 Case 2 controller, RAM with stack without learning.
-TARGET_INSNS = 250
+# Targets of the PIL images: flash of the int16 Case 2 controller, RAM with stack
+# without learning (the step's instruction targets are bench's --target).
 TARGET_FLASH_I16 = 96 * 1024
 TARGET_RAM = 2 * 1024
 
@@ -161,26 +170,23 @@ def cmd_stack(a):
     return s
 
 
-def run_bench(a, elf, log):
-    """Run elf under qemu with the exec trace in log, send "B n" once the banner
-    is out (a UART drops what comes before it is enabled); the BENCH reply."""
-    opts, _ = MACHINES[a.machine]
-    cmd = [a.qemu] + opts + ["-display", "none", "-monitor", "none", "-serial", "stdio",
-                             "-semihosting-config", "enable=on,target=native", "-singlestep",
-                             "-d", "exec,nochain", "-D", log, "-kernel", elf]
-    p = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True)
-    banner = p.stdout.readline()
-    if not banner.startswith("RLARM-PIL"):
-        p.kill()
-        raise SystemExit("fw_report: no banner from %s: %r" % (elf, banner))
-    p.stdin.write("B %x\nQ\n" % a.steps)
-    p.stdin.flush()
-    reply = p.stdout.readline().split()
-    out, err = p.communicate(timeout=600)
-    if p.returncode != 0 or reply[:1] != ["BENCH"]:
-        raise SystemExit("fw_report: qemu failed (%d): %s %s %s" % (p.returncode, reply, out, err))
-    return [int(v, 16) for v in reply[1:]]
+def cmd_budget(a):
+    """Flash, RAM and stack of the PIL image in DIR against the targets."""
+    z = sizes(a.dir)
+    frames, edges = callgraph(a.dir)
+    stack, _ = worst_stack(frames, edges, "ctrl_step")
+    print("%s (%s): flash %d bytes (%.1f KB; tables %d), RAM %d bytes (.data %d + .bss %d + stack %d), "
+          "ctrl_step stack %d bytes, instance %d bytes" %
+          (a.dir, a.format, z["flash"], z["flash"] / 1024, z["tables"], z["ram"], z["data"], z["bss"],
+           z["stack"], stack, z["ctrl"]))
+    bad = []
+    if a.format == "i16" and z["flash"] > TARGET_FLASH_I16:
+        bad.append("flash %d > %d" % (z["flash"], TARGET_FLASH_I16))
+    if z["ram"] > TARGET_RAM:
+        bad.append("RAM %d > %d" % (z["ram"], TARGET_RAM))
+    for b in bad:
+        print("%s: TARGET MISSED: %s" % (a.format, b))
+    return 1 if bad else 0
 
 
 def disassembly(elf):
@@ -244,25 +250,27 @@ def estimate_f405(trace, insn, table_reads):
     return est[0], est[1]
 
 
-def cmd_bench(a):
-    d = a.dir
-    elf = os.path.join(d, "rlarm_fw.elf")
+def qemu_cmd(qemu, machine, elf, serial):
+    return [qemu, "-M", machine] + MACHINE_OPTS.get(machine, []) + [
+        "-display", "none", "-monitor", "none", "-serial", serial,
+        "-semihosting-config", "enable=on,target=native", "-kernel", elf]
+
+
+def step_traces(elf, qemu, machine, steps):
+    """The traced PCs of each ctrl_step call of the bench image ELF under qemu."""
     syms = symbols(elf)
     begin = syms["bench_begin"][0] & ~1
     end = syms["bench_end"][0] & ~1
+    # the caller's glue and the opening marker's return are not the step's
+    glue = [((v[0] & ~1), (v[0] & ~1) + v[1]) for k, v in syms.items() if k in ("bench_run", "bench_begin")]
     with tempfile.TemporaryDirectory() as tmp:
         log = os.path.join(tmp, "exec.log")
-        reply = run_bench(a, elf, log)
+        cmd = qemu_cmd(qemu, machine, elf, "null") + ["-singlestep", "-d", "exec,nochain", "-D", log]
+        r = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=600)
+        if r.returncode != 0:
+            raise SystemExit("fw_report: %s on %s failed (%d; 1 = ctrl_init refused the tables, "
+                             "2 = a step faulted): %s" % (elf, machine, r.returncode, r.stderr[-500:]))
         pcre = re.compile(r"Trace \d+: 0x[0-9a-f]+ \[[0-9a-f]+/([0-9a-f]+)/")
-        # Only PCs inside the step's own call tree count (not the bench loop's glue).
-        frames, edges = callgraph(d)
-        tree, todo = set(), ["ctrl_step"]
-        while todo:
-            f = todo.pop()
-            if f not in tree:
-                tree.add(f)
-                todo.extend(edges.get(f, ()))
-        ranges = [(v[0] & ~1, (v[0] & ~1) + v[1]) for k, v in syms.items() if k in tree]
         traces, inside, cur = [], False, []
         with open(log) as fh:
             for line in fh:
@@ -275,49 +283,57 @@ def cmd_bench(a):
                 elif pc == end and inside:
                     traces.append(cur)
                     inside = False
-                elif inside and any(lo <= pc < hi for lo, hi in ranges):
+                elif inside and not any(lo <= pc < hi for lo, hi in glue):
                     cur.append(pc)
-    if len(traces) != a.steps:
-        raise SystemExit("fw_report: counted %d steps, expected %d" % (len(traces), a.steps))
+    if len(traces) != steps:
+        raise SystemExit("fw_report: counted %d steps, expected %d" % (len(traces), steps))
+    return traces
+
+
+def cmd_bench(a):
+    traces = step_traces(a.elf, a.qemu, a.machine, a.steps)
     insns = [len(t) for t in traces]
-    z = sizes(d)
-    frames, edges = callgraph(d)
-    stack, _ = worst_stack(frames, edges, "ctrl_step")
+    z = sections(a.elf)
+    flash = z.get(".text", 0) + z.get(".ARM.exidx", 0) + z.get(".data", 0)
     mean = sum(insns) / len(insns)
-    ok_insn = max(insns) <= TARGET_INSNS
-    print("%s: ctrl_step instructions over %d steps: min %d mean %.1f max %d (target <= %d%s)" %
-          (a.format, len(insns), min(insns), mean, max(insns), TARGET_INSNS,
-           "" if a.format == "f32" else ", float tables only"))
-    print("%s: flash %d bytes (%.1f KB; tables %d), RAM %d bytes (.data %d + .bss %d + stack %d), "
-          "ctrl_step stack %d bytes, instance %d bytes" %
-          (a.format, z["flash"], z["flash"] / 1024, z["tables"], z["ram"], z["data"], z["bss"],
-           z["stack"], stack, z["ctrl"]))
-    cmin, cmax = reply[2], reply[3]
-    if a.machine == "virt":
-        print("%s: minstret around each step (with the counter reads and the bench_begin/"
-              "bench_end calls): min %d max %d" % (a.format, cmin, cmax))
-    else:
-        print("%s: DWT CYCCNT around each step: min %d max %d (qemu does not model the DWT)"
-              % (a.format, cmin, cmax))
-    if a.machine == "netduinoplus2":
-        insn = disassembly(elf)
-        k = int(re.search(r"#define RLARM_TABLES_K (\d+)u",
-                          open(os.path.join(a.header, "rlarm_tables_gen.h")).read()).group(1))
-        longest = max(traces, key=len)
-        lo, hi = estimate_f405(longest, insn, 2 * k)
-        print("%s: STM32F405 at 168 MHz, 5 flash wait states: ESTIMATED %d..%d cycles per step "
+    goal = ""
+    if a.target:
+        goal = " (target <= %d, aim %d)" % (a.target, a.aim) if a.aim else " (target <= %d)" % a.target
+    print("%-22s ctrl_step instructions over %d steps: min %d mean %.1f max %d%s%s; image flash %d bytes"
+          % (a.label + ":", len(insns), min(insns), mean, max(insns),
+             "" if min(insns) == max(insns) else " (NOT constant)", goal, flash))
+    if a.f405:
+        k = int(re.search(r"#define RLARM_TABLES_K (\d+)u", open(a.f405).read()).group(1))
+        lo, hi = estimate_f405(max(traces, key=len), disassembly(a.elf), 2 * k)
+        print("%-22s STM32F405 at 168 MHz, 5 flash wait states: ESTIMATED %d..%d cycles per step "
               "(%.2f..%.2f us), from the traced instructions and the Cortex-M4 cycle table, "
-              "not measured" % (a.format, lo, hi, 1e6 * lo / F405_HZ, 1e6 * hi / F405_HZ))
-    bad = []
-    if a.format == "f32" and not ok_insn:
-        bad.append("instructions %d > %d" % (max(insns), TARGET_INSNS))
-    if a.format == "i16" and z["flash"] > TARGET_FLASH_I16:
-        bad.append("flash %d > %d" % (z["flash"], TARGET_FLASH_I16))
-    if z["ram"] > TARGET_RAM:
-        bad.append("RAM %d > %d" % (z["ram"], TARGET_RAM))
-    for b in bad:
-        print("%s: TARGET MISSED: %s" % (a.format, b))
-    return 1 if bad else 0
+              "not measured" % (a.label + ":", lo, hi, 1e6 * lo / F405_HZ, 1e6 * hi / F405_HZ))
+    if a.target and max(insns) > a.target:
+        print("%s: TARGET MISSED: instructions %d > %d" % (a.label, max(insns), a.target))
+        return 1
+    return 0
+
+
+def cmd_counter(a):
+    """Send "B n" to the PIL image once its banner is out (a UART drops what comes
+    before it is enabled) and print the BENCH reply's counter range."""
+    p = subprocess.Popen(qemu_cmd(a.qemu, a.machine, a.elf, "stdio"), stdin=subprocess.PIPE,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    banner = p.stdout.readline()
+    if not banner.startswith("RLARM-PIL"):
+        p.kill()
+        raise SystemExit("fw_report: no banner from %s: %r" % (a.elf, banner))
+    p.stdin.write("B %x\nQ\n" % a.steps)
+    p.stdin.flush()
+    reply = p.stdout.readline().split()
+    out, err = p.communicate(timeout=600)
+    if p.returncode != 0 or reply[:1] != ["BENCH"] or len(reply) != 5:
+        raise SystemExit("fw_report: qemu failed (%d): %s %s %s" % (p.returncode, reply, out, err))
+    n, faults, cmin, cmax = (int(v, 16) for v in reply[1:])
+    name = "minstret" if a.machine == "virt" else "DWT CYCCNT (0 under qemu)"
+    print("%-22s %s around each of %d steps (the two counter reads and the marker calls "
+          "included): min %d max %d; %d faulted" % (a.label + ":", name, n, cmin, cmax, faults))
+    return 1 if faults else 0
 
 
 def main():
@@ -328,21 +344,30 @@ def main():
     p = sub.add_parser("stack")
     p.add_argument("dir")
     p.add_argument("func")
-    p = sub.add_parser("bench")
+    p = sub.add_parser("budget")
     p.add_argument("dir")
-    p.add_argument("--qemu", default="qemu-system-arm")
-    p.add_argument("--steps", type=int, default=200)
     p.add_argument("--format", default="f32")
-    p.add_argument("--machine", default="mps2-an386", choices=sorted(MACHINES))
-    p.add_argument("--header", help="the directory of the image's rlarm_tables_gen.h "
-                   "(default: DIR)")
+    for name in ("bench", "counter"):
+        p = sub.add_parser(name)
+        p.add_argument("elf")
+        p.add_argument("--qemu", default="qemu-system-arm")
+        p.add_argument("--machine", default="mps2-an386")
+        p.add_argument("--steps", type=int, default=200)
+        p.add_argument("--label", default="ctrl_step")
+    p = sub.choices["bench"]
+    p.add_argument("--target", type=int, default=0, help="most instructions allowed (0: none)")
+    p.add_argument("--aim", type=int, default=0)
+    p.add_argument("--f405", metavar="HEADER", help="also estimate the STM32F405's cycles (a "
+                   "Cortex-M4F image); HEADER: its rlarm_tables_gen.h (for K)")
     a = ap.parse_args()
-    if a.cmd == "bench" and not a.header:
-        a.header = a.dir
     if a.cmd == "size":
         cmd_size(a)
     elif a.cmd == "stack":
         cmd_stack(a)
+    elif a.cmd == "budget":
+        sys.exit(cmd_budget(a))
+    elif a.cmd == "counter":
+        sys.exit(cmd_counter(a))
     else:
         sys.exit(cmd_bench(a))
 

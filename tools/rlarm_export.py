@@ -14,6 +14,9 @@ macros. Static assertions stop the build when the header does not
 match the firmware's rlarm_config.h (K, joints, capacity), when its layout is not
 self-consistent (direct size = K * prod(Q), hashed size a power of two), or when
 the build pins another layout with -DRLARM_EXPECT_LAYOUT_ID=0x....
+With RLARM_TABLES_LAYOUT_ONLY defined the header gives the layout's macros alone
+(RLARM_TABLES_LO, _SCALE = float32(K / width), _Q0.., _SIZE, _HASHED, _FORMAT):
+the firmware's controller (RLARM_CTRL_FIXED) compiles them in as constants.
 
 Int16 quantization, in IEEE double so that this tool and C agree on every integer:
     scale = max|w| / 32767 (1.0 for an all-zero table)
@@ -153,6 +156,9 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
         w("#define RLARM_TABLES_Q%d %du" % (i, t.q[i]))
     w("#define RLARM_TABLES_LO {%s}" % ", ".join(c_float(v) for v in t.lo))
     w("#define RLARM_TABLES_WIDTH {%s}" % ", ".join(c_float(v) for v in t.width))
+    # K / width in float32, as cmac_layout_init computes it (IEEE division, correctly rounded)
+    w("#define RLARM_TABLES_SCALE {%s} /* K / width */"
+      % ", ".join(c_float(np.float32(K) / np.float32(v)) for v in t.width))
     w("#define RLARM_TABLES_HASH \"%s\"" % ("FNV-1a-32 + fmix32 of (k, elements), masked"
                                             if t.hashed else "none (direct index)"))
     w("#define RLARM_TABLES_LAYOUT_ID 0x%08xu /* CRC-32 of K, size, hashed, lo, width, q */"
@@ -181,6 +187,11 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     w('#error "these tables were made for another CMAC layout than the firmware expects (RLARM_EXPECT_LAYOUT_ID)"')
     w("#endif")
     w("")
+    crc_at = len(L)  # the arrays' CRC-32 goes here, with the constants, once they are made
+    w("/* RLARM_TABLES_LAYOUT_ONLY: the macros above without the tables (the controller's")
+    w(" * fixed-layout build, RLARM_CTRL_FIXED, takes its constants from them). */")
+    w("#ifndef RLARM_TABLES_LAYOUT_ONLY")
+    w("")
     ptr_f32 = {}
     ptr_i16 = {}
     scales = {}
@@ -206,9 +217,9 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
         w("RLARM_STATIC_ASSERT(sizeof %s / sizeof %s[0] == RLARM_TABLES_SIZE, %s_length);"
           % (cname, cname, cname))
         w("")
-    w("/* CRC-32 of the arrays as ctrl_tables_crc32 computes it: ctrl_init refuses other bytes. */")
-    w("#define RLARM_TABLES_ARRAYS_CRC32 0x%08xu" % arrays_crc32(arrays))
-    w("")
+    L[crc_at:crc_at] = [
+        "/* CRC-32 of the arrays as ctrl_tables_crc32 computes it: ctrl_init refuses other bytes. */",
+        "#define RLARM_TABLES_ARRAYS_CRC32 0x%08xu" % arrays_crc32(arrays), ""]
     w("static const ctrl_tables_t rlarm_tables = {")
     w("    .version = CTRL_TABLES_VERSION,")
     w("    .lo = RLARM_TABLES_LO,")
@@ -224,6 +235,7 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     w("    .crc32 = RLARM_TABLES_ARRAYS_CRC32,")
     w("};")
     w("")
+    w("#endif /* RLARM_TABLES_LAYOUT_ONLY */")
     w("#endif /* %s */" % guard)
     return "\n".join(L) + "\n"
 

@@ -14,9 +14,9 @@
  *                      AGENT_TERMINAL 1, AGENT_TIMEOUT 2)        <- "T tau0 tau1 flags"
  *   "W"             -> (learn builds) ctrl_crc32 of the RAM weight table <- "W crc"
  *   "R"             -> ctrl_reset             <- "OK"
- *   "B n"           -> n ctrl_step calls over built-in states, in thread mode, for
- *                      instruction counting (bench_begin / bench_end bracket them)
- *                      and the port's counter read around each
+ *   "B n"           -> bench_run (bench.h): n ctrl_step calls over built-in states,
+ *                      in thread mode, the port's counter read around each (RISC-V:
+ *                      minstret; a Cortex-M part: DWT cycles, 0 under qemu)
  *                                             <- "BENCH n faults cmin cmax"
  *   "Q"             -> leave main with 0 (qemu ends with status 0)
  * Anything else <- "E". A refused ctrl_init prints "FAIL ctrl_init N" and enters
@@ -24,6 +24,7 @@
  */
 #include <stdint.h>
 
+#include "bench.h"
 #include "board.h"
 #include "rlarm_config.h"
 #include "rlarm_ctrl.h"
@@ -34,19 +35,6 @@ static ctrl_instance_t ctrl;
 /* The on-line learner's RAM table: every function, float, cell-major. */
 static float ram_w[RLARM_TABLES_SIZE * RLARM_FUNCS];
 #endif
-
-/* Bench markers: the instruction counter (tools/fw_icount.py) segments the
- * execution trace at these addresses. noinline so they exist. */
-void bench_begin(void) __attribute__((noinline));
-void bench_end(void) __attribute__((noinline));
-void bench_begin(void)
-{
-    __asm volatile("" ::: "memory");
-}
-void bench_end(void)
-{
-    __asm volatile("" ::: "memory");
-}
 
 static void put_str(const char *s)
 {
@@ -133,31 +121,6 @@ static void reply_tau(const float tau[RLARM_JOINTS], uint32_t flags)
     board_putc('\n');
 }
 
-/* n greedy steps at states spread over the accepted box (a 32-bit LCG); the
- * port's counter (cycles or instructions) around each, its least and most. */
-static uint32_t bench(uint32_t n, uint32_t *cmin, uint32_t *cmax)
-{
-    uint32_t seed = 12345u, faults = 0;
-    *cmin = 0xFFFFFFFFu;
-    *cmax = 0u;
-    float x[RLARM_INPUTS], tau[RLARM_JOINTS];
-    for (uint32_t s = 0; s < n; s++) {
-        for (int i = 0; i < RLARM_INPUTS; i++) {
-            seed = seed * 1664525u + 1013904223u;
-            const float u = (float)(seed >> 8) * (1.0f / 16777216.0f);
-            x[i] = ctrl.in_lo[i] + (ctrl.in_hi[i] - ctrl.in_lo[i]) * u;
-        }
-        const uint32_t c0 = board_counter();
-        bench_begin();
-        faults += ctrl_step(&ctrl, x, tau) != 0u;
-        bench_end();
-        const uint32_t dc = board_counter() - c0;
-        *cmin = dc < *cmin ? dc : *cmin;
-        *cmax = dc > *cmax ? dc : *cmax;
-    }
-    return faults;
-}
-
 int main(void)
 {
     static char line[96];
@@ -224,7 +187,7 @@ int main(void)
             put_str("OK\n");
         } else if (line[0] == 'B' && n == 1) {
             uint32_t cmin, cmax;
-            const uint32_t faults = bench(v[0], &cmin, &cmax);
+            const uint32_t faults = bench_run(&ctrl, v[0], board_counter, &cmin, &cmax);
             put_str("BENCH ");
             put_hex(v[0]);
             board_putc(' ');

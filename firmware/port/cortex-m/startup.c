@@ -1,6 +1,7 @@
 /*
  * startup.c - reset handler, the 16 system vectors and the fault path of the
- * Cortex-M4F ports (mps2-an386, stm32f405). A port adds its external interrupt
+ * Cortex-M ports (mps2-an386, stm32f405, and the bench images of make bench-fw on
+ * Cortex-M4F, M7 and M0). A port adds its external interrupt
  * vectors in the section ".vectors.irq", which sections.ld places right after
  * these 16 words.
  *
@@ -26,8 +27,11 @@ void Fault_Handler(void);
 
 void Reset_Handler(void)
 {
+#if defined(__ARM_FP)
+    /* (a soft-float build, as the Cortex-M0 benchmark's, has no FPU to enable) */
     CPACR |= 0xFu << 20; /* CP10, CP11 full access */
     __asm volatile("dsb\n\tisb" ::: "memory");
+#endif
     const uint32_t *src = __data_load;
     for (uint32_t *d = __data_start; d < __data_end;)
         *d++ = *src++;
