@@ -188,6 +188,9 @@ START_TEST(tables_round_trip)
     m.prng = t.agent.prng;
     m.dt = 0.02f;
     m.torque_max = 20.0f;
+    m.run.trials = 100;
+    m.run.log_crc = 0xDEADBEEFu;
+    m.run.log_bytes = 12345u;
     char path[128], err[256];
     snprintf(path, sizeof path, "%s/t.bin", dir);
     ck_assert_int_eq(tbl_save(path, &m, wa, err, sizeof err), 0);
@@ -196,6 +199,10 @@ START_TEST(tables_round_trip)
     ck_assert_uint_eq(back.prng.state, t.agent.prng.state);
     ck_assert_uint_eq(back.layout.size, 20736u);
     ck_assert_str_eq(back.preset, "case2");
+    /* the checkpoint's run record */
+    ck_assert_uint_eq(back.run.trials, 100u);
+    ck_assert_uint_eq(back.run.log_crc, 0xDEADBEEFu);
+    ck_assert_uint_eq(back.run.log_bytes, 12345u);
     FILE *f = fopen(path, "r+b");
     ck_assert_ptr_nonnull(f);
     fseek(f, 5000, SEEK_SET);

@@ -142,3 +142,24 @@ fuzz: $(foreach t,$(FUZZ_TARGETS),$(FUZZ_DIR)/fuzz_$(t))
 	    if [ $$rc -ne 0 ]; then tail -40 $(FUZZ_DIR)/$$t.log; \
 	        echo "fuzz: $$t failed; the input is in $(FUZZ_DIR)/crash-$$t-*" >&2; exit 1; fi; \
 	done
+
+# ---- fault injection (issue 10) -----------------------------------------------------
+# build/rlarm-fi: the trainer with trainer/io/fio.c built -DRLARM_FAULT_INJECT=1
+# (RLARM_FI=[OP:]N[+] fails its Nth I/O call). check-faults walks N over every call of
+# a short train, resume and eval (tests/fault_walk.sh); check-faults-long over runs of
+# FAULT_CYCLES (12) cycles.
+FI_DIR := $(BUILD)/fi
+FIO_O  := $(BUILD)/host/trainer/io/fio.o
+$(FI_DIR)/fio.o: trainer/io/fio.c Makefile $(ROBUST_MK) | deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) $(HOST_CFLAGS) $(INC) -DRLARM_FAULT_INJECT=1 -c $< -o $@
+$(BUILD)/rlarm-fi: $(MAIN_O) $(filter-out $(FIO_O),$(TRAINER_O)) $(CORE_O) $(FI_DIR)/fio.o
+	$(CC) $(CFLAGS) $^ -o $@ -lm
+
+.PHONY: check-faults check-faults-long
+CHECK_EXTRA += check-faults
+FAULT_CYCLES ?= 12
+check-faults: $(BUILD)/rlarm-fi
+	sh tests/fault_walk.sh ./$(BUILD)/rlarm-fi $(BUILD)/faults 3
+check-faults-long: $(BUILD)/rlarm-fi
+	sh tests/fault_walk.sh ./$(BUILD)/rlarm-fi $(BUILD)/faults-long $(FAULT_CYCLES)

@@ -7,6 +7,7 @@
 
 #include "app/cli.h"
 #include "io/csv.h"
+#include "io/fio.h"
 #include "io/tables.h"
 #include "learn/eval.h"
 
@@ -45,6 +46,15 @@ static int listed(const char *list, const char *name)
     return 0;
 }
 
+/* Is the name p[0..len) one of the n starts? */
+static int listed_start(const eval_start_t *st, int n, const char *p, size_t len)
+{
+    for (int i = 0; i < n; i++)
+        if (strlen(st[i].name) == len && !strncmp(p, st[i].name, len))
+            return 1;
+    return 0;
+}
+
 /* --trace: "all", or comma-separated names of starts; needs --out. 0, or -1 after
  * printing the error. */
 static int check_trace(const char *list, const char *out, const eval_start_t *st, int n)
@@ -56,10 +66,7 @@ static int check_trace(const char *list, const char *out, const eval_start_t *st
     for (const char *p = list;;) {
         const char *c = strchr(p, ',');
         const size_t len = c ? (size_t)(c - p) : strlen(p);
-        int found = 0;
-        for (int i = 0; i < n && !found; i++)
-            found = strlen(st[i].name) == len && !strncmp(p, st[i].name, len);
-        if (!found)
+        if (!listed_start(st, n, p, len))
             return cli_error(CMD, "--trace: '%.*s' is not a start (allowed: all, motion1, "
                                   "motion2, gridNNN, randNNNN; comma-separated)",
                              (int)(len < 40 ? len : 40), p), -1;
@@ -131,7 +138,8 @@ static void print_log_summary(FILE *f, const char *dir, const char *preset)
 {
     char path[1100], line[512];
     snprintf(path, sizeof path, "%s/log.csv", dir);
-    FILE *in = fopen(path, "r");
+    char err[512];
+    FILE *in = fio_open_read(path, "r", err, sizeof err);
     if (!in)
         return;
     static double succ[100001], coll[100001], steps[100001];
@@ -183,6 +191,99 @@ static void print_log_summary(FILE *f, const char *dir, const char *preset)
             steps[c200] / 5000.0, is1 ? "~20" : "~23");
 }
 
+/* The default trace list with --out: Section 8.4's two motions, for the figures,
+ * each only when the scenario allows it as a start (a note says which is left out). */
+static const char *default_traces(const eval_start_t *st, int n, char *buf, size_t len)
+{
+    static const char *const motions[] = {"motion1", "motion2"};
+    buf[0] = '\0';
+    for (int m = 0; m < 2; m++) {
+        if (listed_start(st, n, motions[m], strlen(motions[m])))
+            snprintf(buf + strlen(buf), len - strlen(buf), "%s%s", buf[0] ? "," : "", motions[m]);
+        else
+            fprintf(stderr, "rlarm %s: note: %s is not a start of this scenario (not "
+                            "collision-free, or at the destination): no trace of it\n",
+                    CMD, motions[m]);
+    }
+    return buf[0] ? buf : NULL;
+}
+
+/* One trace file DIR/trace_NAME.csv, written atomically. 0, or 1 after the message. */
+static int run_traced(const char *out, const scenario_t *scn, const eval_start_t *st,
+                      eval_greedy_t *g, eval_result_t *res)
+{
+    static fio_file_t tf;
+    char path[1100], err[1300];
+    snprintf(path, sizeof path, "%s/trace_%s.csv", out, st->name);
+    if (fio_open(&tf, path, FIO_ATOMIC, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err), 1;
+    fio_put(&tf, csv_trace_header, strlen(csv_trace_header));
+    eval_run(scn, st, eval_greedy, g, csv_trace_row, &tf, res);
+    if (fio_commit(&tf, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err), 1;
+    return 0;
+}
+
+/* Everything after the options and the lock: load, evaluate, write DIR's files
+ * (each atomically), print the rates. */
+static int eval_run_all(const char *tables, const char *out, const char *trace,
+                        const char *scn_path, long n_random, long seed, int summary)
+{
+    static scenario_t scn;
+    static cspace_t map;
+    tbl_meta_t meta;
+    char err[1300], dflt[32];
+    if (tbl_open(tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0], err,
+                 sizeof err) != 0)
+        return cli_error(CMD, "%s", err);
+    cspace_build(&map, &scn);
+    const int n = eval_starts(&scn, &map, (int)n_random, (unsigned long)seed, starts,
+                              EVAL_MAX_STARTS);
+    if (out && !trace)
+        trace = default_traces(starts, n, dflt, sizeof dflt);
+    if (trace && check_trace(trace, out, starts, n) != 0)
+        return EXIT_BADARG;
+    eval_greedy_t g = {&meta.layout, weights};
+    for (int i = 0; i < n; i++) {
+        if (out && listed(trace, starts[i].name)) {
+            if (run_traced(out, &scn, &starts[i], &g, &results[i]) != 0)
+                return 1;
+        } else {
+            eval_run(&scn, &starts[i], eval_greedy, &g, NULL, NULL, &results[i]);
+        }
+    }
+    if (out && csv_eval_write(out, starts, results, n, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err), 1;
+    tally_t reach, all;
+    tally(starts, results, n, 1, &reach);
+    tally(starts, results, n, 0, &all);
+    /* The text once in memory: stdout and DIR/summary.txt get the same bytes. */
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (!f)
+        return cli_error(CMD, "out of memory"), 1;
+    fprintf(f, "%s, seed %llu, %u cycles, %s model, %u cells%s: greedy evaluation\n",
+            meta.preset, (unsigned long long)meta.seed, meta.cycles,
+            meta.model ? "rigid" : "paper", meta.layout.size,
+            meta.layout.hashed ? " (hashed)" : "");
+    print_tally(f, "reachable starts", &reach);
+    print_tally(f, "all starts", &all);
+    if (summary && out)
+        print_log_summary(f, out, meta.preset);
+    int rc = fclose(f) != 0 ? (cli_error(CMD, "out of memory"), 1) : 0;
+    if (rc == 0 && (fwrite(text, 1, len, stdout) != len || fflush(stdout) != 0))
+        rc = (cli_error(CMD, "stdout: cannot write: %s", strerror(errno)), 1);
+    if (rc == 0 && out) {
+        char spath[1100];
+        snprintf(spath, sizeof spath, "%s/summary.txt", out);
+        if (fio_write_file(spath, text, len, err, sizeof err) != 0)
+            rc = (cli_error(CMD, "%s", err), 1);
+    }
+    free(text);
+    return rc;
+}
+
 int cmd_eval(int argc, char **argv)
 {
     const char *tables = "runs/last/tables.bin", *out = NULL, *trace = NULL, *scn_path = NULL;
@@ -217,56 +318,11 @@ int cmd_eval(int argc, char **argv)
             return cli_error(CMD, "unknown option '%s' (see --help)", a);
         }
     }
-    static scenario_t scn;
-    static cspace_t map;
-    tbl_meta_t meta;
-    char err[512];
-    if (tbl_open(tables, scn_path, &scn, &meta, weights, sizeof weights / sizeof weights[0], err,
-                 sizeof err) != 0)
+    char err[1300];
+    const int lock = out ? fio_lock_dir(out, err, sizeof err) : -1;
+    if (out && lock < 0)
         return cli_error(CMD, "%s", err);
-    if (out && !trace)
-        trace = "motion1,motion2"; /* Section 8.4's two motions, for the figures */
-    cspace_build(&map, &scn);
-    const int n = eval_starts(&scn, &map, (int)n_random, (unsigned long)seed, starts,
-                              EVAL_MAX_STARTS);
-    if (trace && check_trace(trace, out, starts, n) != 0)
-        return EXIT_BADARG;
-    eval_greedy_t g = {&meta.layout, weights};
-    for (int i = 0; i < n; i++) {
-        FILE *tf = NULL;
-        if (out && listed(trace, starts[i].name)) {
-            char path[1100];
-            snprintf(path, sizeof path, "%s/trace_%s.csv", out, starts[i].name);
-            if (!(tf = fopen(path, "w")))
-                return cli_error(CMD, "%s: cannot write: %s", path, strerror(errno)), 1;
-            fputs(csv_trace_header, tf);
-        }
-        eval_run(&scn, &starts[i], eval_greedy, &g, tf ? csv_trace_row : NULL, tf, &results[i]);
-        if (tf && fclose(tf) != 0)
-            return cli_error(CMD, "trace: write failed"), 1;
-    }
-    if (out && csv_eval_write(out, starts, results, n, err, sizeof err) != 0)
-        return cli_error(CMD, "%s", err), 1;
-    tally_t reach, all;
-    tally(starts, results, n, 1, &reach);
-    tally(starts, results, n, 0, &all);
-    char spath[1100];
-    FILE *sf = NULL;
-    if (out) {
-        snprintf(spath, sizeof spath, "%s/summary.txt", out);
-        sf = fopen(spath, "w");
-    }
-    for (FILE *f = stdout; f; f = (f == stdout ? sf : NULL)) {
-        fprintf(f, "%s, seed %llu, %u cycles, %s model, %u cells%s: greedy evaluation\n",
-                meta.preset, (unsigned long long)meta.seed, meta.cycles,
-                meta.model ? "rigid" : "paper", meta.layout.size,
-                meta.layout.hashed ? " (hashed)" : "");
-        print_tally(f, "reachable starts", &reach);
-        print_tally(f, "all starts", &all);
-        if (summary && out)
-            print_log_summary(f, out, meta.preset);
-    }
-    if (sf)
-        fclose(sf);
-    return 0;
+    const int rc = eval_run_all(tables, out, trace, scn_path, n_random, seed, summary);
+    fio_unlock(lock);
+    return rc;
 }

@@ -13,6 +13,7 @@
 #include "app/progress.h"
 #include "io/clock.h"
 #include "io/csv.h"
+#include "io/fio.h"
 #include "io/scenario_file.h"
 #include "io/tables.h"
 #include "learn/train.h"
@@ -56,7 +57,7 @@ static void usage(void)
 
 static int parse(int argc, char **argv, train_opts_t *o)
 {
-    *o = (train_opts_t){"case2", 1, 200, 5000, 5, 0, NULL, NULL, NULL, -1, -1, 0, 0, 0};
+    *o = (train_opts_t){NULL, -1, 200, 0, 5, 0, NULL, NULL, NULL, -1, -1, 0, 0, 0};
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = NULL;
         if (!strcmp(a, "--help")) {
@@ -112,9 +113,32 @@ static int parse(int argc, char **argv, train_opts_t *o)
     return 0;
 }
 
+/* Which of the options that change results were given (the parser leaves the
+ * others at their "not given" values: NULL, -1, 0). */
+typedef struct {
+    int preset, seed, trials, size, sigma_min, sigma_max;
+} given_t;
+
+/* Note what was given, then fill in the defaults (usage() lists them). */
+static given_t apply_defaults(train_opts_t *o)
+{
+    const given_t g = {o->preset != NULL, o->seed >= 0,       o->trials > 0,
+                       o->size > 0,       o->sigma_min > 0,   o->sigma_max > 0};
+    if (!g.preset)
+        o->preset = "case2";
+    if (!g.seed)
+        o->seed = 1;
+    if (!g.trials)
+        o->trials = 5000;
+    return g;
+}
+
 /* The run's whole state: options, scenario, trainer and where it writes. */
 typedef struct {
     train_opts_t o;
+    given_t given;
+    int lock;       /* the run folder's lock, -1 before it is taken */
+    fio_file_t log;
     scenario_t scn;
     preset_t preset;
     trainer_t t;
@@ -169,6 +193,12 @@ static void fill_meta(run_t *r, uint32_t kind, uint32_t cycles)
     m->seed = (uint64_t)r->o.seed;
     m->cycles = cycles;
     m->prng = r->t.agent.prng;
+    if (kind == TBL_KIND_CHECKPOINT) {
+        /* the log is flushed: its crc and bytes are those of the file */
+        m->run.trials = (uint32_t)r->o.trials;
+        m->run.log_crc = r->log.crc;
+        m->run.log_bytes = r->log.bytes;
+    }
 }
 
 static int save(run_t *r, const char *path, uint32_t kind, uint32_t cycles)
@@ -188,12 +218,48 @@ static void remove_stale_temps(const char *dir)
 {
     char pattern[1100];
     glob_t g;
-    snprintf(pattern, sizeof pattern, "%s/*.bin.tmp.*", dir);
+    snprintf(pattern, sizeof pattern, "%s/*.tmp.*", dir);
     if (glob(pattern, 0, NULL, &g) != 0)
         return;
     for (size_t i = 0; i < g.gl_pathc; i++)
         (void)unlink(g.gl_pathv[i]);
     globfree(&g);
+}
+
+/* --force: the old run's files go before the new run writes anything, so that no
+ * later --resume or eval can take them for this run's. 0, or -1 after the message. */
+static int remove_old_run(const run_t *r)
+{
+    static const char *const names[] = {"checkpoint.bin", "tables.bin", "eval.csv",
+                                        "summary.txt", "log.csv"};
+    char path[1200];
+    glob_t g;
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        snprintf(path, sizeof path, "%s/%s", r->dir, names[i]);
+        if (unlink(path) != 0 && errno != ENOENT)
+            return cli_error(CMD, "%s: cannot remove the old run's file: %s", path,
+                             strerror(errno)), -1;
+    }
+    snprintf(path, sizeof path, "%s/trace_*.csv", r->dir);
+    if (glob(path, 0, NULL, &g) == 0) {
+        for (size_t i = 0; i < g.gl_pathc; i++)
+            (void)unlink(g.gl_pathv[i]);
+        globfree(&g);
+    }
+    remove_stale_temps(r->dir);
+    if (fio_sync_dir(r->log_path) != 0)
+        return cli_error(CMD, "%s: cannot sync: %s", r->dir, strerror(errno)), -1;
+    return 0;
+}
+
+/* Refuse to replace an existing run without --force. */
+static int check_fresh(const run_t *r)
+{
+    struct stat sb;
+    if (!r->o.force && stat(r->log_path, &sb) == 0)
+        return cli_error(CMD, "%s exists: use --resume to continue it or --force to replace it",
+                         r->log_path), -1;
+    return 0;
 }
 
 static int setup_new(run_t *r)
@@ -214,11 +280,39 @@ static int setup_new(run_t *r)
     if (learner_params_check(p) != LEARNER_OK)
         return cli_error(CMD, "--sigma-min/--sigma-max: need sigma-min <= %g <= sigma-max",
                          (double)p->sigma_init), -1;
-    struct stat sb;
-    if (!r->o.force && stat(r->log_path, &sb) == 0)
-        return cli_error(CMD, "%s exists: use --resume to continue it or --force to replace it",
-                         r->log_path), -1;
+    if (check_fresh(r) != 0)
+        return -1;
     trainer_init(&r->t, &r->scn, &r->preset, weights, (uint64_t)r->o.seed, 1);
+    return 0;
+}
+
+/* Every option that changes results and was given on a resume must be the
+ * checkpoint's: a resume never continues a run under other settings. */
+static int check_resume_opts(const run_t *r, const tbl_meta_t *m)
+{
+    const given_t *g = &r->given;
+    const train_opts_t *o = &r->o;
+    const learner_params_t *p = &m->params;
+    if (g->preset && strcmp(o->preset, m->preset) != 0)
+        return cli_error(CMD, "--preset: the checkpoint was trained with %s", m->preset), -1;
+    if (g->seed && (uint64_t)o->seed != m->seed)
+        return cli_error(CMD, "--seed: the checkpoint was trained with seed %llu",
+                         (unsigned long long)m->seed), -1;
+    if (g->trials && (uint32_t)o->trials != m->run.trials)
+        return cli_error(CMD, "--trials: the checkpoint was trained with %u trials per cycle",
+                         m->run.trials), -1;
+    if (g->size && (!m->layout.hashed || (uint32_t)o->size != m->layout.size))
+        return cli_error(CMD, "--size: the checkpoint's table has %u cells (%s)", m->layout.size,
+                         m->layout.hashed ? "hashed" : "direct"), -1;
+    if (g->sigma_min && (float)o->sigma_min != p->sigma_min)
+        return cli_error(CMD, "--sigma-min: the checkpoint was trained with %g",
+                         (double)p->sigma_min), -1;
+    if (g->sigma_max && (float)o->sigma_max != p->sigma_max)
+        return cli_error(CMD, "--sigma-max: the checkpoint was trained with %g",
+                         (double)p->sigma_max), -1;
+    if (o->literal && isfinite(p->mu_max))
+        return cli_error(CMD, "--literal: the checkpoint was trained with the mu and sigma "
+                              "bounds"), -1;
     return 0;
 }
 
@@ -237,6 +331,8 @@ static int setup_resume(run_t *r, uint32_t *done)
     if (r->o.model && (uint32_t)r->scn.model != m.model)
         return cli_error(CMD, "--model: the checkpoint was trained with the %s model",
                          m.model ? "rigid" : "paper"), -1;
+    if (check_resume_opts(r, &m) != 0)
+        return -1;
     r->scn.model = (arm_model_t)m.model;
     if (m.scenario_hash != (uint32_t)scn_hash(&r->scn))
         return cli_error(CMD, "%s: made for another scenario (hash %08x, this one %08x)",
@@ -245,6 +341,7 @@ static int setup_resume(run_t *r, uint32_t *done)
     r->preset.layout = m.layout;
     r->preset.params = m.params;
     r->o.seed = (long)m.seed;
+    r->o.trials = (long)m.run.trials;
     trainer_init(&r->t, &r->scn, &r->preset, weights, m.seed, 0);
     r->t.agent.prng = m.prng;
     *done = m.cycles;
@@ -253,13 +350,15 @@ static int setup_resume(run_t *r, uint32_t *done)
         return cli_error(CMD, "--cycles: the checkpoint already has %u cycles (allowed: at "
                               "least that)", m.cycles), -1;
     remove_stale_temps(r->dir);
-    if (csv_log_truncate(r->log_path, m.cycles, err, sizeof err) != 0)
+    if (csv_log_resume(r->log_path, m.cycles, m.run.log_bytes, m.run.log_crc, &r->log, err,
+                       sizeof err) != 0)
         return cli_error(CMD, "%s", err), -1;
     return 0;
 }
 
-static int train_loop(run_t *r, uint32_t done, FILE *log)
+static int train_loop(run_t *r, uint32_t done)
 {
+    char err[512];
     const uint32_t total = (uint32_t)r->o.cycles;
     const double t0 = clock_now_s();
     uint64_t steps = 0;
@@ -270,16 +369,19 @@ static int train_loop(run_t *r, uint32_t done, FILE *log)
         trainer_cycle(&r->t, (uint32_t)r->o.trials, &s);
         const double wall = clock_now_s() - c0;
         steps += s.steps;
-        if (csv_log_row(log, c, &s, wall) != 0)
-            return cli_error(CMD, "%s: write failed", r->log_path), 1;
+        if (csv_log_row(&r->log, c, &s, wall, err, sizeof err) != 0)
+            return cli_error(CMD, "%s", err), 1;
         const double el = clock_now_s() - t0;
         progress_show("%s cycle %u/%u  successes %u  collisions %u  timeouts %u  %.2f Msteps/s",
                       r->preset.name, c, total, s.successes, s.obstacle_hits + s.limit_hits,
                       s.timeouts, el > 0 ? (double)steps / el * 1e-6 : 0.0);
         const int last = c == total;
-        if ((c % (uint32_t)r->o.every == 0 || last || interrupted) &&
-            (fsync(fileno(log)) != 0 || save(r, r->ckpt_path, TBL_KIND_CHECKPOINT, c) != 0))
-            return 1;
+        if (c % (uint32_t)r->o.every == 0 || last || interrupted) {
+            if (fio_flush(&r->log, 1, err, sizeof err) != 0)
+                return cli_error(CMD, "%s", err), 1;
+            if (save(r, r->ckpt_path, TBL_KIND_CHECKPOINT, c) != 0)
+                return 1;
+        }
         if (interrupted && !last) {
             progress_done();
             fprintf(stderr, "rlarm train: interrupted after cycle %u; checkpoint %s written, "
@@ -291,37 +393,73 @@ static int train_loop(run_t *r, uint32_t done, FILE *log)
     return save(r, r->tables_path, TBL_KIND_TABLES, total) ? 1 : 0;
 }
 
+/* Check, lock the run folder, and open the log: nothing is written before every
+ * check of the options has passed, and nothing at all without the lock. 0, or the
+ * exit code after the message. */
+static int open_run(run_t *r, uint32_t *done)
+{
+    char err[512];
+    struct stat sb;
+    if (r->o.resume) {
+        /* no folder: the missing checkpoint is the message */
+        if (stat(r->dir, &sb) == 0 && (r->lock = fio_lock_dir(r->dir, err, sizeof err)) < 0)
+            return cli_error(CMD, "%s", err);
+        return setup_resume(r, done) ? EXIT_BADARG : 0;
+    }
+    if (setup_new(r))
+        return EXIT_BADARG;
+    if (make_dirs(r->dir) != 0)
+        return cli_error(CMD, "%s: cannot create: %s", r->dir, strerror(errno)), 1;
+    if ((r->lock = fio_lock_dir(r->dir, err, sizeof err)) < 0)
+        return cli_error(CMD, "%s", err);
+    /* again under the lock: another run may have started meanwhile */
+    if (check_fresh(r) != 0)
+        return EXIT_BADARG;
+    if (remove_old_run(r) != 0)
+        return 1;
+    if (csv_log_create(&r->log, r->log_path, err, sizeof err) != 0)
+        return cli_error(CMD, "%s", err), 1;
+    return 0;
+}
+
+static int train_run(run_t *r);
+
 int cmd_train(int argc, char **argv)
 {
     static run_t r;
-    char err[512];
-    uint32_t done = 0;
     memset(&r, 0, sizeof r);
+    r.log.fd = -1;
+    r.lock = -1;
     if (parse(argc, argv, &r.o) != 0)
         return EXIT_BADARG;
-    scn_default(&r.scn);
-    if (r.o.scenario && scn_load(&r.scn, r.o.scenario, err, sizeof err) != 0)
+    const int rc = train_run(&r);
+    fio_abort(&r.log); /* closes the log if a failure left it open */
+    fio_unlock(r.lock);
+    return rc;
+}
+
+static int train_run(run_t *r)
+{
+    char err[512];
+    uint32_t done = 0;
+    r->given = apply_defaults(&r->o);
+    scn_default(&r->scn);
+    if (r->o.scenario && scn_load(&r->scn, r->o.scenario, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
-    if (r.o.model)
-        r.scn.model = strcmp(r.o.model, "rigid") ? ARM_MODEL_PAPER : ARM_MODEL_RIGID;
-    if (scn_validate(&r.scn, err, sizeof err) != 0)
+    if (r->o.model)
+        r->scn.model = strcmp(r->o.model, "rigid") ? ARM_MODEL_PAPER : ARM_MODEL_RIGID;
+    if (scn_validate(&r->scn, err, sizeof err) != 0)
         return cli_error(CMD, "%s", err);
-    set_paths(&r);
-    if (r.o.resume ? setup_resume(&r, &done) : setup_new(&r))
-        return EXIT_BADARG;
-    if (done == (uint32_t)r.o.cycles) /* all trained: the tables are the checkpoint's state */
-        return save(&r, r.tables_path, TBL_KIND_TABLES, done) ? 1 : 0;
-    if (make_dirs(r.dir) != 0)
-        return cli_error(CMD, "%s: cannot create: %s", r.dir, strerror(errno)), 1;
-    FILE *log = fopen(r.log_path, r.o.resume ? "a" : "w");
-    if (!log)
-        return cli_error(CMD, "%s: cannot write: %s", r.log_path, strerror(errno)), 1;
-    if (!r.o.resume)
-        fputs(CSV_LOG_HEADER, log);
+    set_paths(r);
+    int rc = open_run(r, &done);
+    if (rc != 0)
+        return rc;
+    if (done == (uint32_t)r->o.cycles) /* all trained: the tables are the checkpoint's state */
+        return save(r, r->tables_path, TBL_KIND_TABLES, done) ? 1 : 0;
     signal(SIGINT, on_sigint);
-    const int rc = train_loop(&r, done, log);
+    rc = train_loop(r, done);
     signal(SIGINT, SIG_DFL);
-    if (fclose(log) != 0 && rc == 0)
-        return cli_error(CMD, "%s: write failed", r.log_path), 1;
+    if (fio_commit(&r->log, err, sizeof err) != 0 && rc == 0)
+        return cli_error(CMD, "%s", err), 1;
     return rc;
 }

@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include "io/fio.h"
 #include "learn/eval.h"
 #include "learn/train.h"
 
@@ -17,14 +18,23 @@
     "cycle,successes,collisions,timeouts,steps,mean_return,obstacle_hits,limit_hits,"       \
     "speed_penalties,arrival_speed,wall_s\n"
 
-/* One log.csv row for cycle `cycle` (stats st, wall seconds), flushed. 0, or -1 when
- * the write failed. */
-int csv_log_row(FILE *log, uint32_t cycle, const train_stats_t *st, double wall);
+/* Start a new log at path: a file holding the header replaces any old one
+ * atomically, then log is opened on it for appending. 0, or -1 with err. */
+int csv_log_create(fio_file_t *log, const char *path, char *err, size_t errlen);
 
-/* Keep the log's header and its first `cycles` rows, atomically (a temporary file
- * renamed over it): a resumed run repeats the rows after its checkpoint. 0, or -1
- * with a message in err. */
-int csv_log_truncate(const char *path, uint32_t cycles, char *err, size_t errlen);
+/* Append the row of cycle `cycle` (stats st, wall seconds) and flush it; log's crc
+ * and bytes then cover the whole file. 0, or -1 with err naming the file and why. */
+int csv_log_row(fio_file_t *log, uint32_t cycle, const train_stats_t *st, double wall,
+                char *err, size_t errlen);
+
+/* Resume the log at path from a checkpoint of `cycles` cycles whose run record says
+ * the log's first `bytes` bytes have CRC-32 `crc`. Every kept row is checked (ends
+ * with a newline, no NUL, 11 numeric fields, its cycle number the next one) and a
+ * bad one is named by its line; then the kept bytes must be the checkpoint's.
+ * Only then are the rows after the checkpoint cut away (atomically) and log opened
+ * for appending. 0, or -1 with err. */
+int csv_log_resume(const char *path, uint32_t cycles, uint64_t bytes, uint32_t crc,
+                   fio_file_t *log, char *err, size_t errlen);
 
 /* Write DIR's eval.csv: one row per start. 0, or -1 with a message in err. */
 int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t *res, int n,
@@ -33,7 +43,7 @@ int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t 
 /* The header line of a trace file, newline included. */
 extern const char csv_trace_header[];
 
-/* An eval_trace_fn: one trace row into the FILE * ctx. */
+/* An eval_trace_fn: one trace row into the fio_file_t * ctx. */
 void csv_trace_row(void *file, int step, double t, const arm_state_t *s, const double tau[2],
                    double v, const char *event);
 

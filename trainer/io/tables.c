@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "io/crc32.h"
+#include "io/fio.h"
 #include "io/scenario_file.h"
 
 /* ---- little-endian byte buffer ------------------------------------------ */
@@ -74,6 +75,12 @@ static size_t header_bytes(void)
     return 8 + 4 * 7 + 4 * 3 * RLARM_INPUTS + 16 + 4 * 4 + 4 * 8 + 4 + 8 + 4 + 8 + 8 + 4 + 4;
 }
 
+/* Bytes of the run record after the weights: a checkpoint's only. */
+static size_t run_bytes(uint32_t kind)
+{
+    return kind == TBL_KIND_CHECKPOINT ? 16 : 0;
+}
+
 static void put_header(buf_t *b, const tbl_meta_t *m)
 {
     const cmac_layout_t *L = &m->layout;
@@ -119,40 +126,6 @@ static int fail(char *err, size_t errlen, const char *path, const char *what)
     return -1;
 }
 
-/* Write all n bytes to fd. */
-static int write_all(int fd, const unsigned char *p, size_t n)
-{
-    while (n > 0) {
-        const ssize_t w = write(fd, p, n);
-        if (w < 0) {
-            if (errno == EINTR)
-                continue;
-            return -1;
-        }
-        p += w;
-        n -= (size_t)w;
-    }
-    return 0;
-}
-
-/* fsync the folder holding path, best effort (some file systems refuse it). */
-static void sync_dir(const char *path)
-{
-    char dir[4096];
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(dir, sizeof dir, ".");
-    else if (slash == path)
-        snprintf(dir, sizeof dir, "/");
-    else
-        snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
-    const int fd = open(dir, O_RDONLY);
-    if (fd >= 0) {
-        (void)fsync(fd);
-        close(fd);
-    }
-}
-
 /* Index of the first non-finite float of w[0..n), or n. */
 static size_t first_nonfinite(const float *w, size_t n)
 {
@@ -171,46 +144,31 @@ int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err
                  "learner diverged; not written", path, bad, bad / RLARM_FUNCS, bad % RLARM_FUNCS);
         return -1;
     }
-    buf_t b = {NULL, 0, header_bytes() + 4 * nw + 4, 0};
+    buf_t b = {NULL, 0, header_bytes() + 4 * nw + run_bytes(meta->kind) + 4, 0};
     b.p = malloc(b.cap);
     if (!b.p)
         return fail(err, errlen, path, "out of memory");
     put_header(&b, meta);
     for (size_t i = 0; i < nw; i++)
         put_f32(&b, w[i]);
+    if (meta->kind == TBL_KIND_CHECKPOINT) {
+        put_u32(&b, meta->run.trials);
+        put_u32(&b, meta->run.log_crc);
+        put_u64(&b, meta->run.log_bytes);
+    }
     put_u32(&b, crc32_ieee(0, b.p, b.n));
 
     /* Atomic replace: a crash leaves either the old file or the new one. */
-    char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp) {
-        free(b.p);
-        return fail(err, errlen, path, "path too long");
-    }
-    const int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    int rc = fd < 0 ? -1 : write_all(fd, b.p, b.n);
-    if (fd >= 0 && rc == 0)
-        rc = fsync(fd);
-    if (fd >= 0 && close(fd) != 0)
-        rc = -1;
-    if (rc == 0)
-        rc = rename(tmp, path);
-    if (rc == 0)
-        sync_dir(path); /* the rename itself survives a power cut */
+    const int rc = fio_write_file(path, b.p, b.n, err, errlen);
     free(b.p);
-    if (rc != 0) {
-        const int e = errno;
-        if (fd >= 0)
-            unlink(tmp);
-        snprintf(err, errlen, "%s: cannot write: %s", path, strerror(e));
-        return -1;
-    }
-    return 0;
+    return rc;
 }
 
 /* The largest file this build can load: a header, a full-capacity table, the CRC. */
 static size_t max_file_bytes(void)
 {
-    return header_bytes() + 4 * (size_t)RLARM_CMAC_CAPACITY * RLARM_FUNCS + 4;
+    return header_bytes() + 4 * (size_t)RLARM_CMAC_CAPACITY * RLARM_FUNCS +
+           run_bytes(TBL_KIND_CHECKPOINT) + 4;
 }
 
 /* Read a whole file into a malloc'ed buffer; a file longer than any this build can
@@ -218,11 +176,9 @@ static size_t max_file_bytes(void)
  * it allocate without bound). */
 static int read_file(const char *path, buf_t *b, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+    FILE *f = fio_open_read(path, "rb", err, errlen);
+    if (!f)
         return -1;
-    }
     const size_t cap = max_file_bytes() + 1;
     unsigned char *p = malloc(cap);
     const size_t n = p ? fread(p, 1, cap, f) : 0;
@@ -311,6 +267,21 @@ static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, si
     return 0;
 }
 
+/* Why weight value v of function f breaks the bounds of params p, or NULL. The
+ * learner clips each mu weight to [-mu_max/K, mu_max/K] and each sigma weight to
+ * [sigma_min/K, sigma_max/K], in float, exactly as computed here. */
+static const char *weight_fault(const learner_params_t *p, int f, float v)
+{
+    const float k = (float)RLARM_CMAC_K;
+    if (!isfinite(v))
+        return "is not finite";
+    if (f >= RLARM_F_MU(0) && f < RLARM_F_SIGMA(0) && !(v >= -p->mu_max / k && v <= p->mu_max / k))
+        return "is beyond the file's torque bound mu_max / K";
+    if (f >= RLARM_F_SIGMA(0) && !(v >= p->sigma_min / k && v <= p->sigma_max / k))
+        return "is outside the file's sigma band [sigma_min / K, sigma_max / K]";
+    return NULL;
+}
+
 int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, float *w,
               size_t cap, char *err, size_t errlen)
 {
@@ -337,21 +308,34 @@ int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, 
     if (parse_header(&b, &m, name, err, errlen) != 0)
         return -1;
     const size_t nw = (size_t)m.layout.size * RLARM_FUNCS;
-    if (b.n + 4 * nw + 4 != b.cap)
+    if (m.kind == TBL_KIND_CHECKPOINT && b.n + 4 * nw + 4 == b.cap)
+        return fail(err, errlen, name, "a checkpoint without its run record (written by an "
+                                       "older rlarm): it cannot be resumed safely");
+    if (b.n + 4 * nw + run_bytes(m.kind) + 4 != b.cap)
         return fail(err, errlen, name, "weights do not match the layout's size");
     if (nw > cap)
         return fail(err, errlen, name, "table larger than this build's capacity");
-    /* Every weight finite before any is copied: a bad file never half-loads. A NaN
-     * or an infinity cannot come from a sane trainer (tbl_save refuses them). */
+    /* Every weight finite and within the bounds the file records before any is
+     * copied: a bad file never half-loads. Neither can come from a sane trainer
+     * (the learner clips, tbl_save refuses non-finite weights). */
     for (size_t i = 0; i < nw; i++) {
         const float f = get_f32(&b);
-        if (!isfinite(f)) {
-            snprintf(msg, sizeof msg, "weight %zu (cell %zu, function %zu) is not finite", i,
-                     i / RLARM_FUNCS, i % RLARM_FUNCS);
+        const char *why = weight_fault(&m.params, (int)(i % RLARM_FUNCS), f);
+        if (why) {
+            snprintf(msg, sizeof msg, "weight %zu (cell %zu, function %zu) %s", i,
+                     i / RLARM_FUNCS, i % RLARM_FUNCS, why);
             return fail(err, errlen, name, msg);
         }
     }
-    b.n -= 4 * nw;
+    memset(&m.run, 0, sizeof m.run);
+    if (m.kind == TBL_KIND_CHECKPOINT) {
+        m.run.trials = get_u32(&b);
+        m.run.log_crc = get_u32(&b);
+        m.run.log_bytes = get_u64(&b);
+        if (m.run.trials < 1 || m.run.trials > TBL_MAX_TRIALS || m.run.log_bytes == 0)
+            return fail(err, errlen, name, "invalid run record (trials or log size)");
+    }
+    b.n = header_bytes();
     for (size_t i = 0; i < nw; i++)
         w[i] = get_f32(&b);
     *meta = m;

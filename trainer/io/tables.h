@@ -28,7 +28,15 @@
  *   ..      4  f32       PRNG spare   }
  *   ..      4  u32       PRNG has_spare }
  *   ..      4*size*F f32 weights, cell-major: w[cell * F + f]
+ *   checkpoints only, the run record (what ties the checkpoint to its run folder):
+ *   ..      4  u32       trials per cycle
+ *   ..      4  u32       CRC-32 of the first log_bytes bytes of DIR/log.csv
+ *   ..      8  u64       log_bytes: the log's header and its first `cycles` rows
  *   end-4   4  u32       CRC-32 (IEEE 802.3, zlib's crc32) of every byte before it
+ *
+ * The loader also checks every weight against the bounds the file records: each
+ * mu weight within [-mu_max/K, mu_max/K], each sigma weight within
+ * [sigma_min/K, sigma_max/K] (the learner's clipping, rlarm_learner.h).
  */
 #ifndef RLARM_TABLES_H
 #define RLARM_TABLES_H
@@ -44,6 +52,14 @@
 #define TBL_VERSION 1u
 #define TBL_KIND_TABLES 0u
 #define TBL_KIND_CHECKPOINT 1u
+#define TBL_MAX_TRIALS 1000000u /* trials per cycle a run record may hold */
+
+/* A checkpoint's run record (all zero in a tables file). */
+typedef struct {
+    uint32_t trials;    /* trials per cycle */
+    uint32_t log_crc;   /* CRC-32 of the log's first log_bytes bytes */
+    uint64_t log_bytes; /* the log's header and first `cycles` rows, bytes */
+} tbl_run_t;
 
 /* Everything a tables file or checkpoint holds but the weights. */
 typedef struct {
@@ -58,6 +74,7 @@ typedef struct {
     uint64_t seed;                 /* training seed */
     uint32_t cycles;               /* cycles trained */
     prng_t prng;                   /* generator after the last cycle */
+    tbl_run_t run;                 /* checkpoint only: the run it belongs to */
 } tbl_meta_t;
 
 /* Write meta and the weights w (layout.size * RLARM_FUNCS floats) to path atomically:
