@@ -163,3 +163,10 @@ check-faults: $(BUILD)/rlarm-fi
 	sh tests/fault_walk.sh ./$(BUILD)/rlarm-fi $(BUILD)/faults 3
 check-faults-long: $(BUILD)/rlarm-fi
 	sh tests/fault_walk.sh ./$(BUILD)/rlarm-fi $(BUILD)/faults-long $(FAULT_CYCLES)
+
+# Run folders that cannot be mixed: busy folders, disagreeing resumes, damaged logs,
+# a failed --force (tests/run_folder.sh).
+.PHONY: check-runfolder
+CHECK_EXTRA += check-runfolder
+check-runfolder: $(BUILD)/rlarm $(BUILD)/rlarm-fi
+	sh tests/run_folder.sh ./$(BUILD)/rlarm ./$(BUILD)/rlarm-fi $(BUILD)/runfolder
