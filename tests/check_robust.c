@@ -306,6 +306,55 @@ START_TEST(non_finite_values)
 }
 END_TEST
 
+/* Weights beyond the bounds the file records (mu_max, the sigma band; the learner
+ * clips to them, so no trainer writes such a file) are refused, naming the weight;
+ * a weight exactly at a bound loads. */
+START_TEST(weights_beyond_bounds)
+{
+    const float k = (float)RLARM_CMAC_K, mu_max = 20.0f, s_min = 0.5f, s_max = 10.0f;
+    const struct {
+        int f;        /* function */
+        float v;      /* weight */
+        const char *why; /* NULL: loads */
+    } cases[] = {
+        {RLARM_F_MU(0), mu_max / k, NULL},
+        {RLARM_F_MU(1), -mu_max / k, NULL},
+        {RLARM_F_MU(0), nextafterf(mu_max / k, 1e9f), "torque bound"},
+        {RLARM_F_MU(1), -2.0f * mu_max / k, "torque bound"},
+        {RLARM_F_SIGMA(0), s_min / k, NULL},
+        {RLARM_F_SIGMA(1), s_max / k, NULL},
+        {RLARM_F_SIGMA(0), nextafterf(s_min / k, 0.0f), "sigma band"},
+        {RLARM_F_SIGMA(1), nextafterf(s_max / k, 1e9f), "sigma band"},
+        {RLARM_F_SIGMA(0), 0.0f, "sigma band"},
+        {RLARM_F_SIGMA(0), -1.0f, "sigma band"},
+        {RLARM_F_V, 1e30f, NULL}, /* V has no bound */
+    };
+    const int n = (int)(sizeof cases / sizeof cases[0]);
+    char path[128], err[256];
+    tbl_meta_t m;
+    snprintf(path, sizeof path, "%s/bounds.bin", dir);
+    for (int i = 0; i < n; i++) {
+        memcpy(work, good, good_n);
+        const size_t cell = 37, off = HDR + 4 * (cell * RLARM_FUNCS + (size_t)cases[i].f);
+        uint32_t u;
+        memcpy(&u, &cases[i].v, 4);
+        put_u32(work + off, u);
+        fix_crc(work, good_n);
+        spit(path, work, good_n);
+        const int rc = tbl_load(path, &m, out_w, CAP, err, sizeof err);
+        if (cases[i].why == NULL) {
+            ck_assert_msg(rc == 0, "case %d refused: %s", i, err);
+        } else {
+            ck_assert_msg(rc == -1, "case %d loaded", i);
+            ck_assert_msg(strstr(err, cases[i].why) && strstr(err, "cell 37"),
+                          "case %d: '%s'", i, err);
+        }
+    }
+    robust_report("tables: %d weights at and beyond the file's mu and sigma bounds: beyond "
+                  "refused naming the weight, at the bound loaded", n);
+}
+END_TEST
+
 START_TEST(not_a_tables_file)
 {
     char path[128], err[512];
@@ -726,6 +775,7 @@ Suite *robust_suite(void)
     tcase_add_test(t, wrong_version_and_layout);
     tcase_add_test(t, non_finite_values);
     tcase_add_test(t, not_a_tables_file);
+    tcase_add_test(t, weights_beyond_bounds);
     suite_add_tcase(s, t);
     TCase *c = tcase_create("cli");
     tcase_add_checked_fixture(c, setup, teardown);

@@ -170,3 +170,9 @@ check-faults-long: $(BUILD)/rlarm-fi
 CHECK_EXTRA += check-runfolder
 check-runfolder: $(BUILD)/rlarm $(BUILD)/rlarm-fi
 	sh tests/run_folder.sh ./$(BUILD)/rlarm ./$(BUILD)/rlarm-fi $(BUILD)/runfolder
+
+# Inputs that used to be taken (tests/inputs.sh).
+.PHONY: check-inputs
+CHECK_EXTRA += check-inputs
+check-inputs: $(BUILD)/rlarm
+	sh tests/inputs.sh ./$(BUILD)/rlarm $(BUILD)/inputs

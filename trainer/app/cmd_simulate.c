@@ -14,12 +14,14 @@
 
 #include "sim/arm.h"
 #include "app/cli.h"
+#include "io/fio.h"
 
 #define SIM_CMD "simulate"
 #define SIM_MAX_STEPS 1000000L
 #define SIM_MAX_TORQUE 1e4  /* Nm */
 #define SIM_MAX_ANGLE 1e3   /* rad */
 #define SIM_MAX_RATE 1e4    /* rad/s */
+#define SIM_MAX_WORK 1e8    /* RK4 substeps of one run (steps x dt / substep): minutes */
 
 static const char sim_usage[] =
     "usage: rlarm simulate [--model paper|rigid] --state TH1,TH1DOT,TH2,TH2DOT\n"
@@ -31,7 +33,9 @@ static const char sim_usage[] =
     "prints CSV on stdout: step,t,theta1,theta1dot,theta2,theta2dot,tip_x,tip_y for\n"
     "steps 0..N, every number as %.17g. Angles rad, rates rad/s, torques Nm, tip m.\n"
     "The arm is free: no obstacles, no joint limits, no destination, and no torque\n"
-    "saturation (the given torques are applied as they are).\n"
+    "saturation (the given torques are applied as they are). At most 1e8 substeps\n"
+    "(steps x dt / substep) per run; the run stops with an error (exit 1) at the\n"
+    "first state that is not finite.\n"
     "  --model     dynamics: paper (eqs. 16-17, gravity sign fixed; default) or rigid\n"
     "  --torque    constant torques for every step\n"
     "  --torques   FILE with one 'tau1,tau2' line per control step (at least N lines)\n";
@@ -119,6 +123,10 @@ static int check_opts(const sim_opts_t *o)
                          "--substep: %g must divide --dt = %g a whole number of times "
                          "(allowed: 1 to 1000000)",
                          o->scn.substep, o->scn.dt);
+    if ((double)o->steps * floor(r + 0.5) > SIM_MAX_WORK)
+        return cli_error(SIM_CMD, "--steps: %ld steps of %.0f substeps each are more than %g "
+                                  "substeps (allowed: steps x dt / substep <= %g)",
+                         o->steps, floor(r + 0.5), SIM_MAX_WORK, SIM_MAX_WORK);
     return 0;
 }
 
@@ -137,12 +145,9 @@ static int parse_args(sim_opts_t *o, int argc, char **argv)
     return check_opts(o);
 }
 
-/* One "tau1,tau2" line (a trailing newline or CR allowed). */
-static int parse_torque_line(char *line, double tau[2])
+/* One "tau1,tau2" line, its line ending already removed. */
+static int parse_torque_line(const char *line, double tau[2])
 {
-    size_t n = strlen(line);
-    while (n > 0 && (line[n - 1] == '\n' || line[n - 1] == '\r'))
-        line[--n] = '\0';
     for (int k = 0; k < 2; k++) {
         char *end;
         tau[k] = strtod(line, &end);
@@ -154,29 +159,38 @@ static int parse_torque_line(char *line, double tau[2])
     return 0;
 }
 
-/* Reads n torque pairs from path into tau (2 n doubles). 0, 1 (I/O) or 2 (bad file). */
+/* Reads n torque pairs from path into tau (2 n doubles): lines of any length, each
+ * clean text (fio_text_line: a byte-order mark and CR LF endings are taken). 0, or
+ * 2 after the message (a bad file, or one that cannot be read). */
 static int read_torques(const char *path, long n, double *tau)
 {
-    char buf[256];
-    FILE *fp = fopen(path, "r");
-    if (fp == NULL) {
-        cli_error(SIM_CMD, "--torques: cannot open '%s'", path);
-        return EXIT_BADARG;
-    }
-    for (long k = 0; k < n; k++) {
-        if (fgets(buf, sizeof buf, fp) == NULL) {
-            fclose(fp);
-            return cli_error(SIM_CMD, "--torques: %s:%ld: missing line: the file has %ld lines, "
-                                      "--steps needs %ld", path, k + 1, k, n);
+    char err[1300], why[160];
+    FILE *fp = fio_open_read(path, "r", err, sizeof err);
+    if (fp == NULL)
+        return cli_error(SIM_CMD, "--torques: %s", err);
+    char *buf = NULL;
+    size_t cap = 0;
+    int rc = 0;
+    for (long k = 0; k < n && rc == 0; k++) {
+        const ssize_t got = getline(&buf, &cap, fp);
+        size_t len = got < 0 ? 0 : (size_t)got;
+        const char *bad = got < 0 ? NULL : fio_text_line(buf, &len, k == 0, why, sizeof why);
+        if (got < 0)
+            rc = cli_error(SIM_CMD, "--torques: %s:%ld: missing line: the file has %ld lines, "
+                                    "--steps needs %ld", path, k + 1, k, n);
+        else if (bad)
+            rc = cli_error(SIM_CMD, "--torques: %s:%ld: %s", path, k + 1, bad);
+        else {
+            while (len > 0 && (buf[len - 1] == '\n' || buf[len - 1] == '\r'))
+                buf[--len] = '\0';
+            if (parse_torque_line(buf, tau + 2 * k) != 0)
+                rc = cli_error(SIM_CMD, "--torques: %s:%ld: not 'tau1,tau2' with each in [%g, "
+                                        "%g] Nm", path, k + 1, -SIM_MAX_TORQUE, SIM_MAX_TORQUE);
         }
-        if (parse_torque_line(buf, tau + 2 * k) != 0) {
-            fclose(fp);
-            return cli_error(SIM_CMD, "--torques: %s:%ld: not 'tau1,tau2' with each in [%g, %g] Nm",
-                             path, k + 1, -SIM_MAX_TORQUE, SIM_MAX_TORQUE);
-        }
     }
+    free(buf);
     fclose(fp);
-    return 0;
+    return rc;
 }
 
 static void print_row(long step, double t, const arm_state_t *st)
@@ -196,6 +210,14 @@ static int run(const sim_opts_t *o, const double *tau)
     print_row(0, 0.0, &st);
     for (long k = 0; k < o->steps; k++) {
         arm_step(&o->scn, &st, tau != NULL ? tau + 2 * k : o->torque, 1, &ev);
+        if (!(isfinite(st.th[0]) && isfinite(st.thd[0]) && isfinite(st.th[1]) &&
+              isfinite(st.thd[1]))) {
+            fflush(stdout);
+            fprintf(stderr, "rlarm %s: step %ld: the state is not finite (the arm spun up "
+                            "without bound: smaller --substep or torques); stopped\n",
+                    SIM_CMD, k + 1);
+            return 1;
+        }
         print_row(k + 1, (double)(k + 1) * o->scn.dt, &st);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {

@@ -354,3 +354,30 @@ FILE *fio_open_read(const char *path, const char *mode, char *err, size_t errlen
     }
     return f;
 }
+
+const char *fio_text_line(char *buf, size_t *n, int first, char *why, size_t whylen)
+{
+    if (first && *n >= 3 && !memcmp(buf, "\xEF\xBB\xBF", 3)) {
+        memmove(buf, buf + 3, *n - 2); /* the terminating NUL too */
+        *n -= 3;
+    }
+    for (size_t i = 0; i < *n; i++) {
+        const unsigned char c = (unsigned char)buf[i];
+        const int end = (c == '\n' && i + 1 == *n) ||
+                        (c == '\r' && i + 2 == *n && buf[i + 1] == '\n') ||
+                        (c == '\r' && i + 1 == *n);
+        if (c == '\t' || (c >= 0x20 && c < 0x7F) || end)
+            continue;
+        if (c == '\0')
+            snprintf(why, whylen, "holds a NUL byte at column %zu (allowed: text)", i + 1);
+        else if (c == '\r')
+            snprintf(why, whylen, "holds a CR at column %zu inside the line (CR-only line "
+                                  "endings? allowed: LF or CR LF)", i + 1);
+        else
+            snprintf(why, whylen, "holds byte 0x%02X at column %zu (allowed: ASCII text%s)", c,
+                     i + 1, first && i == 0 && c == 0xEF ? "; a UTF-8 byte-order mark only at "
+                                                           "the start" : "");
+        return why;
+    }
+    return NULL;
+}

@@ -88,4 +88,11 @@ void fio_unlock(int fd);
  * or NULL with err ("PATH: cannot open: ...", "PATH: not a regular file (a FIFO)"). */
 FILE *fio_open_read(const char *path, const char *mode, char *err, size_t errlen);
 
+/* Is line buf[0..*n) (as getline read it, newline included) clean text? NULL when
+ * it is, else why not: a NUL byte, a CR that is not the CR of a CR LF ending (a
+ * file with old Mac line endings), another control byte or a byte beyond ASCII,
+ * each named by its column and value, never printed raw. first != 0 for a file's
+ * first line: a UTF-8 byte-order mark there is removed (*n shrinks). */
+const char *fio_text_line(char *buf, size_t *n, int first, char *why, size_t whylen);
+
 #endif /* RLARM_FIO_H */

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "io/crc32.h"
+#include "io/fio.h"
 #include "sim/scenario_check.h"
 
 #define SCN_LINE_MAX 512
@@ -189,13 +190,16 @@ static int read_file(scn_reader_t *r, FILE *fp, scn_fail_t *e)
     size_t cap = 0;
     ssize_t n;
     int rc = 0;
+    char whybuf[160];
+    const char *why;
     while (rc == 0 && (n = getline(&buf, &cap, fp)) >= 0) {
+        size_t len = (size_t)n;
         r->line++;
         if ((size_t)n > SCN_LINE_MAX - 2)
             rc = scn_fail(e, SCN_F_COUNT, 0, "longer than %d characters (allowed: shorter)",
                       SCN_LINE_MAX - 2);
-        else if (memchr(buf, '\0', (size_t)n) != NULL)
-            rc = scn_fail(e, SCN_F_COUNT, 0, "holds a NUL byte (allowed: text)");
+        else if ((why = fio_text_line(buf, &len, r->line == 1, whybuf, sizeof whybuf)) != NULL)
+            rc = scn_fail(e, SCN_F_COUNT, 0, "%s", why);
         else
             rc = read_line(r, buf, e);
     }
@@ -211,10 +215,11 @@ int scn_load(scenario_t *s, const char *path, char *err, size_t errlen)
     scn_fail_t e;
     memset(&r, 0, sizeof r);
     r.s = *s;
-    FILE *fp = fopen(path, "r");
+    char msg[1300];
+    FILE *fp = fio_open_read(path, "r", msg, sizeof msg);
     if (fp == NULL) {
         if (err != NULL && errlen > 0)
-            snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+            snprintf(err, errlen, "%s", msg);
         return -1;
     }
     int rc = read_file(&r, fp, &e);
