@@ -127,16 +127,24 @@ START_TEST(resume_equals_uninterrupted)
     snprintf(da, sizeof da, "%s/a", dir);
     snprintf(db, sizeof db, "%s/b", dir);
     ck_assert_int_eq(train(NULL, NULL, "5", da), 0);
-    ck_assert_int_eq(train(NULL, NULL, "3", db), 0); /* checkpoints at 2 and 3 */
-    /* back to the cycle-2 checkpoint, with cycle 3's row still in the log */
-    ck_assert_int_eq(train("--force", NULL, "2", db), 0);
+    /* another run's checkpoint under this run's log is refused: the log's rows are
+     * not the ones it was written after */
     char ck[128], keep[128], cmd[512];
     snprintf(ck, sizeof ck, "%s/checkpoint.bin", db);
     snprintf(keep, sizeof keep, "%s/keep.bin", dir);
+    ck_assert_int_eq(train(NULL, NULL, "2", db), 0);
     snprintf(cmd, sizeof cmd, "cp '%s' '%s'", ck, keep);
     ck_assert_int_eq(system(cmd), 0);
-    ck_assert_int_eq(train("--force", NULL, "3", db), 0);
+    snprintf(cmd, sizeof cmd, "rm -r '%s'", db);
+    ck_assert_int_eq(system(cmd), 0);
+    ck_assert_int_eq(train("--seed", "9", "3", db), 0);
     snprintf(cmd, sizeof cmd, "cp '%s' '%s'", keep, ck);
+    ck_assert_int_eq(system(cmd), 0);
+    ck_assert_int_eq(train("--resume", NULL, "5", db), EXIT_BADARG);
+    /* a run killed after its cycle-2 checkpoint, with cycle 3's row in the log */
+    ck_assert_int_eq(train("--force", NULL, "2", db), 0);
+    snprintf(cmd, sizeof cmd, "sed -n 4p '%s/log.csv' >> '%s/log.csv' && rm '%s/tables.bin'", da,
+             db, db);
     ck_assert_int_eq(system(cmd), 0);
     ck_assert_int_eq(train("--resume", NULL, "5", db), 0);
 
