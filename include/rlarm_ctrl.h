@@ -90,14 +90,15 @@
 #define CTRL_E_LAYOUT (-1) /* cmac_layout_init refused lo, width, q or size */
 #define CTRL_E_HASHED (-2) /* the descriptor's hashed flag disagrees with its layout */
 #define CTRL_E_FORMAT (-3) /* unknown format, or a mu table (or its scale) missing */
-#define CTRL_E_LIMITS (-4) /* a limit not finite, min > max, a bound not > 0, or so far
-                              outside the CMAC that its fine cell overflows 2^30 */
+#define CTRL_E_LIMITS (-4) /* a limit or a limit's width not finite, min > max, a bound
+                              not > 0, or so far outside the CMAC that its fine cell
+                              overflows 2^30 */
 #define CTRL_E_LEARN (-5)  /* learning needs all RLARM_FUNCS tables, or bad params */
 
 /* Fault flags of one step (ORed; 0 = a good step). A step with any flag outputs 0 Nm. */
 #define CTRL_FAULT_NONFINITE 0x1u /* some input is NaN or infinite */
 #define CTRL_FAULT_RANGE 0x2u     /* some input outside the accepted box */
-#define CTRL_FAULT_TABLE 0x4u     /* a table gave a non-finite torque */
+#define CTRL_FAULT_TABLE 0x4u     /* a table gave a non-finite (or, int16, overflowing) torque */
 
 /* Trained tables, as compiled in (flash) or loaded (host). Read-only. */
 typedef struct {

@@ -212,6 +212,28 @@ START_TEST(nan_table)
 }
 END_TEST
 
+/* An int16 table whose scale makes the sum overflow (a finite scale, a huge one):
+ * zero torque and CTRL_FAULT_TABLE, as the float path, not a saturated 20 Nm. */
+START_TEST(int16_overflow)
+{
+    ctrl_instance_t c;
+    ctrl_tables_t t;
+    fill(&direct.layout, 1.0f);
+    t = tab_i.tab;
+    t.scale[RLARM_F_MU(0)] = 3e38f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
+    const float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f};
+    float tau[2] = {7.0f, 7.0f};
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
+    ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
+    /* the largest scale that cannot overflow K full-scale cells still steps */
+    t.scale[RLARM_F_MU(0)] = 1e30f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
+    ck_assert(tau[0] == lim.torque_max);
+}
+END_TEST
+
 /* ctrl_init refuses inconsistent descriptors and limits. */
 START_TEST(init_checks)
 {
@@ -250,6 +272,20 @@ START_TEST(init_checks)
     l = lim;
     l.torque_max = 0.0f;
     ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+    /* finite limits whose width is not: with a CMAC so coarse that the fine cells do
+     * not overflow, only the width test refuses them (the half-width would be
+     * infinite and accept every finite angle) */
+    t = tab_f.tab;
+    t.width[0] = 1e30f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
+    l = lim;
+    l.th_min[0] = -3e38f;
+    l.th_max[0] = 3e38f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &l), CTRL_E_LIMITS);
+    t.width[1] = 1e30f;
+    l = lim;
+    l.rate_max = 2e38f; /* 2 * rate_max overflows */
+    ck_assert_int_eq(ctrl_init(&c, &t, &l), CTRL_E_LIMITS);
     ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
 }
 END_TEST
@@ -265,6 +301,7 @@ Suite *ctrl_suite(void)
     tcase_add_loop_test(core, float_equals_cmac_read, 0, 2);
     tcase_add_loop_test(core, int16_within_half_step, 0, 2);
     tcase_add_test(core, quantize_rule);
+    tcase_add_test(core, int16_overflow);
     suite_add_tcase(s, core);
     TCase *limits = tcase_create("limits");
     tcase_add_checked_fixture(limits, setup, NULL);

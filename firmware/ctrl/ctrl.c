@@ -62,10 +62,11 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         return CTRL_E_FORMAT;
     for (int j = 0; j < RLARM_JOINTS; j++)
         if (!finite_f(lim->th_min[j]) || !finite_f(lim->th_max[j]) ||
-            !(lim->th_min[j] <= lim->th_max[j]))
+            !(lim->th_min[j] <= lim->th_max[j]) || !finite_f(lim->th_max[j] - lim->th_min[j]))
             return CTRL_E_LIMITS;
-    if (!finite_f(lim->rate_max) || !(lim->rate_max > 0.0f) || !finite_f(lim->torque_max) ||
-        !(lim->torque_max > 0.0f))
+    /* the widths too: an infinite half-width would accept every finite input */
+    if (!finite_f(lim->rate_max) || !(lim->rate_max > 0.0f) || !finite_f(2.0f * lim->rate_max) ||
+        !finite_f(lim->torque_max) || !(lim->torque_max > 0.0f))
         return CTRL_E_LIMITS;
     c->tab = tab;
     c->lim = *lim;
@@ -229,6 +230,7 @@ static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t 
             for (int k = 0; k < RLARM_CMAC_K; k++)
                 sum += (int32_t)w[tiles[k]];
             acc = (float)sum * tab->scale[f];
+            bad |= (uint32_t)!finite_f(acc); /* a huge scale overflows: a bad table */
         } else {
             /* cmac_read's order and start value: bit-equal to the host */
             const float *w = tab->f32[f];
