@@ -31,7 +31,7 @@ FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
                -ffunction-sections -fdata-sections -Iinclude
 FW_PORT      := firmware/port/mps2-an386
 FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
-                firmware/core/reward.c firmware/ctrl/ctrl.c
+                firmware/core/reward.c firmware/ctrl/ctrl.c firmware/ctrl/super.c
 FW_PORT_SRC  := $(FW_PORT)/startup.c $(FW_PORT)/semihost.c $(FW_PORT)/uart.c $(FW_PORT)/pil_main.c
 RV_PORT      := firmware/port/riscv-virt
 
@@ -113,7 +113,7 @@ $(FW)/rv/obj/start.o: $(RV_PORT)/start.S | deps-firmware
 $(FW)/rv/rlarm_fw_rv32.elf: $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(FW_CORE_SRC) $(RV_PORT)/main.c) $(RV_PORT)/link.ld
 	$(RV_CC) $(RV_ARCH) -nostdlib -T $(RV_PORT)/link.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments \
 	    -Wl,-Map=$(FW)/rv/rlarm_fw_rv32.map $(FW)/rv/obj/start.o \
-	    $(call obj,$(FW)/rv/obj,firmware/ctrl/ctrl.c firmware/core/cmac.c $(RV_PORT)/main.c) -lgcc -o $@
+	    $(call obj,$(FW)/rv/obj,firmware/ctrl/ctrl.c firmware/ctrl/super.c firmware/core/cmac.c $(RV_PORT)/main.c) -lgcc -o $@
 firmware-riscv: $(FW)/rv/rlarm_fw_rv32.elf
 	$(RV_CC:gcc=size) $<
 

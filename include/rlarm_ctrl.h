@@ -25,6 +25,9 @@
  *                        (an exact integer sum, one rounding).
  *   4. tau_j = mu_j saturated to [-torque_max, +torque_max]; a non-finite mu_j
  *      (a corrupted table) gives tau = 0 and CTRL_FAULT_TABLE.
+ *   5. the sensor supervisor (rlarm_super.h, on unless super_on = 0) checks x against
+ *      the previous reading; once it latches, every step gives tau = 0 and
+ *      CTRL_FAULT_SENSOR (with the step's other flags) until ctrl_reset.
  * No allocation, no I/O, no data-dependent loop: every loop runs RLARM_INPUTS,
  * RLARM_CMAC_K or RLARM_JOINTS times.
  *
@@ -47,6 +50,7 @@
 #include <stdint.h>
 #include "rlarm_config.h"
 #include "rlarm_cmac.h"
+#include "rlarm_super.h"
 
 #ifndef RLARM_CTRL_LEARN
 #define RLARM_CTRL_LEARN 0
@@ -99,6 +103,8 @@
 #define CTRL_FAULT_NONFINITE 0x1u /* some input is NaN or infinite */
 #define CTRL_FAULT_RANGE 0x2u     /* some input outside the accepted box */
 #define CTRL_FAULT_TABLE 0x4u     /* a table gave a non-finite (or, int16, overflowing) torque */
+#define CTRL_FAULT_SENSOR 0x8u    /* the sensor supervisor has latched (rlarm_super.h):
+                                     every step until ctrl_reset */
 
 /* Trained tables, as compiled in (flash) or loaded (host). Read-only. */
 typedef struct {
@@ -137,6 +143,8 @@ typedef struct {
     uint32_t steps;           /* steps since reset */
     uint32_t faults;          /* faulted steps since reset */
     uint32_t last_fault;      /* CTRL_FAULT_* flags of the latest step */
+    super_t super;            /* the sensor supervisor (rlarm_super.h) */
+    uint32_t super_on;        /* 1 (ctrl_init's default, RLARM_CTRL_SUPER): it runs */
 #if RLARM_CTRL_LEARN
     agent_t agent;            /* the core agent; agent.learner.w is the RAM table */
     uint32_t learning;        /* 1 once ctrl_learn_init has attached the agent */
@@ -150,7 +158,8 @@ void ctrl_limits_default(ctrl_limits_t *lim);
  * CTRL_E_* code (c is then unusable). */
 int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t *lim);
 
-/* Zero the counters (and, when learning, forget the pending visit and traces). */
+/* Zero the counters, reset the sensor supervisor (its latch cleared) and, when
+ * learning, forget the pending visit and traces. */
 void ctrl_reset(ctrl_instance_t *c);
 
 /* The K cells of x, equal to cmac_tiles(&c->layout, x, tiles) for every x inside

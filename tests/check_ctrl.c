@@ -55,6 +55,7 @@ START_TEST(float_equals_cmac_read)
     ctrl_instance_t c;
     fill(L, 5.0f);
     ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     for (int n = 0; n < 20000; n++) {
         float x[RLARM_INPUTS], tau[2], out[RLARM_FUNCS];
         uint32_t t1[RLARM_CMAC_K], t2[RLARM_CMAC_K];
@@ -85,7 +86,9 @@ START_TEST(int16_within_half_step)
     ctrl_instance_t cf, ci;
     fill(L, 4.0f);
     ck_assert_int_eq(ctrl_init(&cf, &tab_f.tab, &lim), CTRL_OK);
+    cf.super_on = 0u; /* independent readings, not a trajectory */
     ck_assert_int_eq(ctrl_init(&ci, &tab_i.tab, &lim), CTRL_OK);
+    ci.super_on = 0u; /* independent readings, not a trajectory */
     for (int j = 0; j < 2; j++) {
         /* every stored weight within half a step of its float */
         const float s = tab_i.tab.scale[RLARM_F_MU(j)];
@@ -153,6 +156,7 @@ START_TEST(safe_output)
     fill(&direct.layout, 19.0f);
     const ctrl_tables_t *t = _i % 2 ? &tab_i.tab : &tab_f.tab;
     ck_assert_int_eq(ctrl_init(&c, t, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     const int row = _i / 2;
     float x[RLARM_INPUTS] = {2.6f, 1.0f, 1.0f, -1.0f}, tau[2] = {7.0f, 7.0f};
     x[bad_inputs[row].input] = bad_inputs[row].value;
@@ -174,6 +178,7 @@ START_TEST(extremes_and_saturation)
     ctrl_instance_t c;
     fill(&direct.layout, 40.0f); /* sums up to 160 Nm: saturation certain */
     ck_assert_int_eq(ctrl_init(&c, _i ? &tab_i.tab : &tab_f.tab, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     int saturated = 0;
     for (int n = 0; n < 4096; n++) {
         float x[RLARM_INPUTS], tau[2];
@@ -204,6 +209,7 @@ START_TEST(nan_table)
     const float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f};
     uint32_t tiles[RLARM_CMAC_K];
     ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     ctrl_tiles(&c, x, tiles);
     tab_f.f32[RLARM_F_MU(1)][tiles[2]] = NAN;
     float tau[2];
@@ -222,6 +228,7 @@ START_TEST(int16_overflow)
     t = tab_i.tab;
     t.scale[RLARM_F_MU(0)] = 3e38f;
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
+    c.super_on = 0u; /* one reading */
     const float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f};
     float tau[2] = {7.0f, 7.0f};
     ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
@@ -229,6 +236,7 @@ START_TEST(int16_overflow)
     /* the largest scale that cannot overflow K full-scale cells still steps */
     t.scale[RLARM_F_MU(0)] = 1e30f;
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
+    c.super_on = 0u;
     ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
     ck_assert(tau[0] == lim.torque_max);
 }
@@ -287,6 +295,7 @@ START_TEST(init_checks)
     l.rate_max = 2e38f; /* 2 * rate_max overflows */
     ck_assert_int_eq(ctrl_init(&c, &t, &l), CTRL_E_LIMITS);
     ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
 }
 END_TEST
 

@@ -246,6 +246,7 @@ START_TEST(random_extreme_inputs)
         for (int fmt = 0; fmt < 2; fmt++) {
             static ctrl_instance_t c;
             ck_assert_int_eq(ctrl_init(&c, fmt ? &ti : &tf, &lim), CTRL_OK);
+            c.super_on = 0u; /* independent readings, not a trajectory */
             drive(&c, fmt ? &ti : &tf, &n, 25000);
         }
     }
@@ -274,6 +275,7 @@ START_TEST(corrupted_tables)
         mu_f32[c % 2][c] = poison[(c / 3) % 4];
     static ctrl_instance_t c;
     ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     tally_t n;
     memset(&n, 0, sizeof n);
     drive(&c, &tf, &n, 20000);

@@ -96,6 +96,7 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
 #if RLARM_CTRL_LEARN
     c->learning = 0u;
 #endif
+    c->super_on = RLARM_CTRL_SUPER;
     ctrl_reset(c);
     return CTRL_OK;
 }
@@ -105,6 +106,7 @@ void ctrl_reset(ctrl_instance_t *c)
     c->steps = 0;
     c->faults = 0;
     c->last_fault = 0;
+    super_reset(&c->super);
 #if RLARM_CTRL_LEARN
     if (c->learning)
         agent_reset(&c->agent);
@@ -213,6 +215,8 @@ static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t 
     float t[RLARM_JOINTS];
     c->steps++;
     const uint32_t flags = check_input(c, x);
+    if (c->super_on && super_check(&c->super, x, flags)) /* the supervisor's hook */
+        return fault(c, flags | CTRL_FAULT_SENSOR, tau);
     if (flags)
         return fault(c, flags, tau);
     tiles_fast(c, x, tiles, hashed);
@@ -247,6 +251,7 @@ static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t 
     CTRL_UNROLL
     for (int j = 0; j < RLARM_JOINTS; j++)
         tau[j] = t[j];
+    super_output(&c->super, tau); /* the supervisor's record of the output */
     c->last_fault = 0;
     return 0;
 }

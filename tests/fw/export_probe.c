@@ -39,6 +39,7 @@ int main(void)
         puts("init failed");
         return 1;
     }
+    c.super_on = 0u; /* independent readings, not a trajectory: the per-reading checks */
     unsigned u[4];
     while (scanf("%x %x %x %x", &u[0], &u[1], &u[2], &u[3]) == 4) {
         float x[4], tau[2];
