@@ -169,6 +169,8 @@ START_TEST(init_refuses)
     cmac_layout_t L = direct.layout;
     L.size = 0;
     ck_assert_int_eq(agent_init(&a, &L, &par, w, 1, 1u), AGENT_E_LAYOUT);
+    L.size = RLARM_CMAC_CAPACITY + 1u;
+    ck_assert_int_eq(agent_init(&a, &L, &par, w, 1, 1u), AGENT_E_LAYOUT);
 }
 END_TEST
 

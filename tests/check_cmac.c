@@ -216,6 +216,13 @@ START_TEST(layout_errors)
     ck_assert_int_eq(cmac_layout_init(&L, lo, width, q, 0u), CMAC_E_SIZE);
     ck_assert_int_eq(cmac_layout_init(&L, lo, width, q, 5000u), CMAC_E_SIZE); /* hashed, not 2^n */
     ck_assert_int_eq(cmac_layout_init(&L, lo, width, q, RLARM_CMAC_CAPACITY * 2u), CMAC_E_SIZE);
+    /* resolutions whose product overflows 32 bits saturate, never wrap: such a
+     * layout can only be hashed */
+    const uint32_t q_huge[4] = {65535, 65535, 65535, 65535};
+    ck_assert_int_eq(cmac_layout_init(&L, lo, width, q_huge, 4096u), CMAC_OK);
+    ck_assert_uint_eq(L.hashed, 1u);
+    ck_assert_uint_eq(L.cells, 0u);
+    ck_assert_uint_eq(L.stride[3], 0u); /* 65535^3 > 2^32 - 1 */
 }
 END_TEST
 

@@ -290,12 +290,131 @@ START_TEST(init_checks)
     l.th_min[0] = -3e38f;
     l.th_max[0] = 3e38f;
     ck_assert_int_eq(ctrl_init(&c, &t, &l), CTRL_E_LIMITS);
+    t.width[2] = 1e30f;
+    l = lim;
+    l.th_min[1] = -3e38f;
+    l.th_max[1] = 3e38f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &l), CTRL_E_LIMITS);
     t.width[1] = 1e30f;
     l = lim;
     l.rate_max = 2e38f; /* 2 * rate_max overflows */
     ck_assert_int_eq(ctrl_init(&c, &t, &l), CTRL_E_LIMITS);
     ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
     c.super_on = 0u; /* independent readings, not a trajectory */
+}
+END_TEST
+
+/* The refusals of ctrl_init one by one (each condition of its tests decides once). */
+START_TEST(init_each_limit)
+{
+    ctrl_instance_t c;
+    ctrl_tables_t t;
+    ctrl_limits_t l;
+    fill(&direct.layout, 1.0f);
+    t = tab_i.tab;
+    t.i16[RLARM_F_MU(1)] = NULL;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
+    t = tab_i.tab;
+    t.scale[RLARM_F_MU(1)] = 0.0f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
+    const float bad[] = {NAN, INFINITY, -INFINITY};
+    for (int k = 0; k < 3; k++) {
+        l = lim;
+        l.th_min[1] = bad[k];
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+        l = lim;
+        l.th_max[1] = bad[k];
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+        l = lim;
+        l.torque_max = bad[k];
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+        l = lim;
+        l.rate_max = bad[k];
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+    }
+    l = lim;
+    l.rate_max = 0.0f;
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+    l = lim;
+    l.th_max[0] = 1e9f; /* only the upper end's fine cell overflows */
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+}
+END_TEST
+
+/* Each of the four step paths (float32 and int16, direct and hashed): a good step,
+ * a bad table, and the supervisor's hook latched and off. */
+START_TEST(every_path)
+{
+    static ctab_t t;
+    const preset_t *p = _i & 2 ? &hashed : &direct;
+    const uint32_t fmt = _i & 1 ? CTRL_FMT_I16 : CTRL_FMT_F32;
+    ctrl_instance_t c;
+    fill(&p->layout, 1.0f);
+    ctab_build(&t, &p->layout, w, fmt, CTAB_MU);
+    ck_assert_int_eq(ctrl_init(&c, &t.tab, &lim), CTRL_OK);
+    ck_assert_uint_eq(c.path, (uint32_t)_i);
+    float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f}, tau[2];
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
+    x[0] = 3.6f; /* a jump: latched */
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_SENSOR);
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_SENSOR);
+    c.super_on = 0u;
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
+    x[1] = 1e6f;
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_RANGE);
+    /* a table that overflows: NaN in a float cell, a huge int16 scale */
+    x[1] = 0.0f;
+    uint32_t tiles[RLARM_CMAC_K];
+    ctrl_tiles(&c, x, tiles);
+    if (fmt == CTRL_FMT_F32)
+        t.f32[RLARM_F_MU(0)][tiles[0]] = NAN;
+    else
+        t.tab.scale[RLARM_F_MU(0)] = 3e38f;
+    ck_assert_int_eq(ctrl_init(&c, &t.tab, &lim), CTRL_OK);
+    c.super_on = 0u;
+    t.i16[RLARM_F_MU(0)][tiles[0]] = 32767; /* int16: a full cell, so that it overflows */
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
+    ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
+    if (fmt == CTRL_FMT_F32)
+        t.f32[RLARM_F_MU(0)][tiles[0]] = -INFINITY;
+    for (int k = 0; k < RLARM_CMAC_K; k++)
+        t.i16[RLARM_F_MU(0)][tiles[k]] = -32767; /* and towards -inf */
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
+}
+END_TEST
+
+/* On-line learning at its edges: tables without every function, int16 tables,
+ * parameters the agent refuses, a faulted reading, a table that gives NaN. */
+START_TEST(learn_edges)
+{
+    static ctab_t t;
+    static float ram[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
+    ctrl_instance_t c;
+    learner_params_t par = direct.params;
+    fill(&direct.layout, 0.1f);
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_learn_init(&c, &par, ram, 1u), CTRL_E_LEARN); /* mu only */
+    ctab_build(&t, &direct.layout, w, CTRL_FMT_I16, CTAB_ALL);
+    ck_assert_int_eq(ctrl_init(&c, &t.tab, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_learn_init(&c, &par, ram, 1u), CTRL_OK);
+    ck_assert_float_eq_tol(ram[RLARM_F_MU(0)], w[RLARM_F_MU(0)], t.tab.scale[RLARM_F_MU(0)]);
+    par.alpha = NAN;
+    ck_assert_int_eq(ctrl_learn_init(&c, &par, ram, 1u), CTRL_E_LEARN);
+    par = direct.params;
+    ctab_build(&t, &direct.layout, w, CTRL_FMT_F32, CTAB_ALL);
+    ck_assert_int_eq(ctrl_init(&c, &t.tab, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_learn_init(&c, &par, ram, 1u), CTRL_OK);
+    float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f}, tau[2];
+    ck_assert_uint_eq(ctrl_learn_step(&c, x, 0.0f, AGENT_GO, tau), 0u);
+    x[0] = NAN;
+    ck_assert_uint_eq(ctrl_learn_step(&c, x, 0.0f, AGENT_GO, tau),
+                      CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE);
+    x[0] = 2.6f;
+    uint32_t tiles[RLARM_CMAC_K];
+    ctrl_tiles(&c, x, tiles);
+    ram[tiles[0] * RLARM_FUNCS + RLARM_F_MU(1)] = NAN;
+    ck_assert_uint_eq(ctrl_learn_step(&c, x, 0.0f, AGENT_GO, tau), CTRL_FAULT_TABLE);
+    ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
 }
 END_TEST
 
@@ -319,6 +438,9 @@ Suite *ctrl_suite(void)
     tcase_add_loop_test(limits, extremes_and_saturation, 0, 2);
     tcase_add_test(limits, nan_table);
     tcase_add_test(limits, init_checks);
+    tcase_add_test(limits, init_each_limit);
+    tcase_add_loop_test(limits, every_path, 0, 4);
+    tcase_add_test(limits, learn_edges);
     suite_add_tcase(s, limits);
     return s;
 }

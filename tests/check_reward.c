@@ -29,6 +29,7 @@ START_TEST(collision)
     ck_assert_float_eq_tol(r_of(RL_EV_LIMIT, 0, -2.0f, 0.0f), -10.0f, 1e-5f);
     ck_assert_float_eq(r_of(RL_EV_LIMIT, 0, NAN, 0.0f), -50.0f);
     ck_assert_float_eq_tol(r_of(RL_EV_OBSTACLE, 7, 1.0f, 4.0f), -5.0f, 1e-5f); /* bad joint: 0 */
+    ck_assert_float_eq_tol(r_of(RL_EV_OBSTACLE, -1, 1.0f, 4.0f), -5.0f, 1e-5f); /* and below */
     ck_assert(reward_terminal(RL_EV_OBSTACLE) && reward_terminal(RL_EV_LIMIT));
 }
 END_TEST

@@ -7,6 +7,7 @@
 #   pil      qemu for the processor-in-the-loop test
 #   figures  numpy and gnuplot
 #   fuzz     clang with libFuzzer
+#   coverage gcovr, for the branch coverage of firmware/
 set -eu
 
 pkgs_build="gcc make"
@@ -15,11 +16,12 @@ pkgs_firmware="gcc-arm-none-eabi libnewlib-arm-none-eabi gcc-riscv64-unknown-elf
 pkgs_pil="qemu-system-arm"
 pkgs_figures="python3-numpy gnuplot-nox"
 pkgs_fuzz="clang"
+pkgs_coverage="gcovr"
 
 want=""
 for g in "$@"; do
     eval "list=\${pkgs_$g:-}"
-    [ -n "$list" ] || { echo "deps.sh: unknown group '$g' (build check firmware pil figures fuzz)" >&2; exit 2; }
+    [ -n "$list" ] || { echo "deps.sh: unknown group '$g' (build check firmware pil figures fuzz coverage)" >&2; exit 2; }
     want="$want $list"
 done
 
