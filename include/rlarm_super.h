@@ -58,7 +58,7 @@
 #define SUPER_F_FROZEN 0x8u
 #define SUPER_F_INPUT 0x10u
 
-/* The supervisor's state: 4 RLARM_INPUTS + 3 words. */
+/* The supervisor's state: 32 bytes for J = 2. */
 typedef struct {
     float prev[RLARM_INPUTS]; /* the previous reading */
     uint32_t latched;         /* SUPER_F_* found since the reset; 0 = all well */

@@ -215,7 +215,7 @@ static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t 
     float t[RLARM_JOINTS];
     c->steps++;
     const uint32_t flags = check_input(c, x);
-    if (c->super_on && super_check(&c->super, x, flags)) /* the supervisor's hook */
+    if (RLARM_CTRL_SUPER && c->super_on && super_check(&c->super, x, flags)) /* supervisor */
         return fault(c, flags | CTRL_FAULT_SENSOR, tau);
     if (flags)
         return fault(c, flags, tau);
@@ -251,7 +251,8 @@ static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t 
     CTRL_UNROLL
     for (int j = 0; j < RLARM_JOINTS; j++)
         tau[j] = t[j];
-    super_output(&c->super, tau); /* the supervisor's record of the output */
+    if (RLARM_CTRL_SUPER && c->super_on)
+        super_output(&c->super, tau); /* the supervisor's record of the output */
     c->last_fault = 0;
     return 0;
 }

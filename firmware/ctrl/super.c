@@ -3,13 +3,16 @@
 
 #include <stddef.h>
 
-static float abs_f(float v)
-{
-    return v < 0.0f ? -v : v;
-}
+/* Unroll the joint loops (compile-time counts) into straight-line code on the MCU;
+ * GCC-only, a no-op elsewhere. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define SUPER_UNROLL _Pragma("GCC unroll 8")
+#else
+#define SUPER_UNROLL
+#endif
 
-/* Bits of a float, to compare readings exactly (a NaN never reaches here). */
-static uint32_t bits(float v)
+/* Bits of a float, to compare readings exactly and magnitudes as integers. */
+static inline uint32_t bits(float v)
 {
     union {
         float f;
@@ -17,6 +20,13 @@ static uint32_t bits(float v)
     } b;
     b.f = v;
     return b.u;
+}
+
+/* |v| > lim for lim >= 0, as one integer compare on the bits (the order of
+ * non-negative floats); a NaN v counts as beyond. Branch-free. */
+static inline uint32_t beyond(float v, float lim)
+{
+    return (uint32_t)((bits(v) & 0x7FFFFFFFu) > bits(lim));
 }
 
 void super_reset(super_t *s)
@@ -33,27 +43,28 @@ void super_reset(super_t *s)
 
 uint32_t super_check(super_t *s, const float x[RLARM_INPUTS], uint32_t input_flags)
 {
-    uint32_t found = input_flags ? SUPER_F_INPUT : 0u;
+    uint32_t path = 0u, jump = 0u, accel = 0u, same = 1u;
     s->seen++;
-    if (!found && s->have_prev) {
-        uint32_t same = 1u;
-        for (int j = 0; j < RLARM_JOINTS; j++) {
-            const float th = x[2 * j], w = x[2 * j + 1];
-            const float th0 = s->prev[2 * j], w0 = s->prev[2 * j + 1];
-            const float d = th - th0;
-            if (abs_f(d - 0.5f * (w + w0) * SUPER_DT) > SUPER_POS_TOL)
-                found |= SUPER_F_PATH;
-            if (abs_f(d) > SUPER_RATE_LIMIT * SUPER_DT)
-                found |= SUPER_F_JUMP;
-            if (abs_f(w - w0) > SUPER_ACCEL_LIMIT * SUPER_DT)
-                found |= SUPER_F_ACCEL;
-            same &= (uint32_t)(bits(th) == bits(th0) && bits(w) == bits(w0));
-        }
-        s->frozen = (uint16_t)(same && s->torque_on ? s->frozen + 1u : 0u);
-        if (s->frozen >= SUPER_FROZEN_STEPS)
-            found |= SUPER_F_FROZEN;
+    SUPER_UNROLL
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        const float th = x[2 * j], w = x[2 * j + 1];
+        const float th0 = s->prev[2 * j], w0 = s->prev[2 * j + 1];
+        const float d = th - th0;
+        path |= beyond(d - 0.5f * SUPER_DT * (w + w0), SUPER_POS_TOL);
+        jump |= beyond(d, SUPER_RATE_LIMIT * SUPER_DT);
+        accel |= beyond(w - w0, SUPER_ACCEL_LIMIT * SUPER_DT);
+        same &= (uint32_t)(bits(th) == bits(th0)) & (uint32_t)(bits(w) == bits(w0));
     }
-    if (!input_flags) {
+    uint32_t found;
+    if (input_flags) {
+        found = SUPER_F_INPUT; /* the reading is not kept: the last good one stays */
+    } else {
+        /* no history: nothing to compare with */
+        const uint32_t h = s->have_prev;
+        s->frozen = (uint16_t)(h & same & s->torque_on ? s->frozen + 1u : 0u);
+        found = h * (path * SUPER_F_PATH | jump * SUPER_F_JUMP | accel * SUPER_F_ACCEL) |
+                (s->frozen >= SUPER_FROZEN_STEPS ? SUPER_F_FROZEN : 0u);
+        SUPER_UNROLL
         for (int i = 0; i < RLARM_INPUTS; i++)
             s->prev[i] = x[i];
         s->have_prev = 1u;

@@ -121,7 +121,10 @@ static void reply_tau(const float tau[RLARM_JOINTS], uint32_t flags)
     uart_putc('\n');
 }
 
-/* n greedy steps at states spread over the accepted box (a 32-bit LCG). */
+/* n greedy steps at states spread over the accepted box (a 32-bit LCG), rates
+ * within +/-20 rad/s. Each timed step is the second of a pair that the sensor
+ * supervisor accepts (after ctrl_reset, a reading, then one a period later on the
+ * same rates), so that the count includes all its checks. */
 static uint32_t bench(uint32_t n)
 {
     uint32_t seed = 12345u, faults = 0;
@@ -131,7 +134,13 @@ static uint32_t bench(uint32_t n)
             seed = seed * 1664525u + 1013904223u;
             const float u = (float)(seed >> 8) * (1.0f / 16777216.0f);
             x[i] = ctrl.in_lo[i] + (ctrl.in_hi[i] - ctrl.in_lo[i]) * u;
+            if (i % 2)
+                x[i] *= 20.0f / ctrl.lim.rate_max;
         }
+        ctrl_reset(&ctrl);
+        (void)ctrl_step(&ctrl, x, tau);
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            x[2 * j] += x[2 * j + 1] * SUPER_DT;
         bench_begin();
         faults += ctrl_step(&ctrl, x, tau) != 0u;
         bench_end();
