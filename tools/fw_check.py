@@ -14,7 +14,7 @@
     the K = 4 firmware, a size edited in the header, a pinned
     RLARM_EXPECT_LAYOUT_ID of another layout; the right pin compiles.
  3. the Cortex-M4F images and the RISC-V link of the same sources build.
- 4. no hosted symbol: the controller's objects (ctrl.o, cmac.o) have no
+ 4. no hosted symbol: the controller's objects (ctrl.o, super.o, cmac.o) have no
     undefined symbol but each other's and memcpy/memset, and no image defines
     or references malloc, free, printf and friends.
  5. processor in the loop: `rlarm pil` with each image under qemu (skipped with
@@ -68,7 +68,8 @@ def round_trip(tables_path, fmt, tmp):
     check(r.returncode == 0, "export %s %s" % (tables_path, fmt))
     exe = os.path.join(d, "probe")
     r = run(["gcc"] + STRICT + ["-O2", "-I" + d, "tests/fw/export_probe.c",
-                                "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o", exe, "-lm"])
+                                "firmware/ctrl/ctrl.c", "firmware/ctrl/super.c",
+                                "firmware/core/cmac.c", "-o", exe, "-lm"])
     check(r.returncode == 0, "probe compiles with the %s header%s" % (
         fmt, "" if r.returncode == 0 else "\n" + r.stderr[-2000:]))
     if r.returncode:
@@ -178,12 +179,14 @@ def layout_mismatch(direct_path, tmp):
 
 def hosted_symbols(fw_dir):
     for v in ("f32", "i16"):
-        objs = [os.path.join(fw_dir, v, "obj/firmware", p) for p in ("ctrl/ctrl.o", "core/cmac.o")]
+        objs = [os.path.join(fw_dir, v, "obj/firmware", p)
+                for p in ("ctrl/ctrl.o", "ctrl/super.o", "core/cmac.o")]
         r = run(["arm-none-eabi-nm", "-u"] + objs)
         und = {l.split()[-1] for l in r.stdout.splitlines() if l.strip() and not l.endswith(":")}
-        extra = und - {"cmac_layout_init", "cmac_hash", "cmac_tiles", "cmac_read", "memcpy", "memset"}
+        extra = und - {"cmac_layout_init", "cmac_hash", "cmac_tiles", "cmac_read", "memcpy", "memset",
+                       "super_check", "super_output", "super_reset"}
         check(r.returncode == 0 and not extra,
-              "%s: ctrl.o and cmac.o need no hosted symbol (undefined: %s)" % (v, sorted(und)))
+              "%s: ctrl.o, super.o and cmac.o need no hosted symbol (undefined: %s)" % (v, sorted(und)))
         r = run(["arm-none-eabi-nm", os.path.join(fw_dir, v, "rlarm_fw.elf")])
         names = {l.split()[-1] for l in r.stdout.splitlines() if l.strip()}
         check(r.returncode == 0 and not (names & HOSTED),
