@@ -93,7 +93,9 @@ class Tables:
             raise TablesError("%s: K = %d not in 1..64" % (name, K))
         N = 2 * joints
         head = 36 + 12 * N + 16 + 4 + 4 + 4 + 4 + 32 + 4 + 8 + 4 + 8 + 8 + 4 + 4
-        total = head + 4 * size * F + 4
+        # a checkpoint carries its run record (trials, log CRC, log bytes) after the weights
+        run = 16 if kind == 1 else 0
+        total = head + 4 * size * F + run + 4
         need(head, "the header")
         if len(data) != total:
             raise TablesError("%s: %d bytes, a file of %d cells x %d functions has %d"
