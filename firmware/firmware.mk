@@ -38,7 +38,7 @@ FW_OPT      ?= -O2
 FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
                -fno-math-errno -ffunction-sections -fdata-sections -Iinclude -Ifirmware/port
 FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
-                firmware/core/reward.c firmware/ctrl/ctrl.c
+                firmware/core/reward.c firmware/ctrl/ctrl.c firmware/ctrl/super.c
 FW_APP_SRC   := firmware/pil/pil.c
 CM_PORT      := firmware/port/cortex-m
 CM_SRC       := $(CM_PORT)/startup.c $(CM_PORT)/semihost.c $(CM_PORT)/cortex_m.c
@@ -133,7 +133,7 @@ $(FW)/rv/obj/start.o: $(RV_PORT)/start.S | deps-firmware
 	@mkdir -p $(dir $@)
 	$(RV_CC) $(RV_ARCH) -c $< -o $@
 RV_LINK = $(RV_CC) $(RV_ARCH) -nostdlib -T $(RV_PORT)/link.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments
-RV_APP  := firmware/ctrl/ctrl.c firmware/core/cmac.c $(RV_PORT)/board.c $(FW_APP_SRC)
+RV_APP  := firmware/ctrl/ctrl.c firmware/ctrl/super.c firmware/core/cmac.c $(RV_PORT)/board.c $(FW_APP_SRC)
 $(FW)/rv/rlarm_fw.elf: $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(FW_CORE_SRC) $(RV_APP)) $(RV_PORT)/link.ld
 	$(RV_LINK) -Wl,-Map=$(FW)/rv/rlarm_fw.map $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(RV_APP)) -lgcc -o $@
 firmware-riscv: $(FW)/rv/rlarm_fw.elf

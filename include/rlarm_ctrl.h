@@ -25,6 +25,9 @@
  *                        (an exact integer sum, one rounding).
  *   4. tau_j = mu_j saturated to [-torque_max, +torque_max]; a non-finite mu_j
  *      (a corrupted table) gives tau = 0 and CTRL_FAULT_TABLE.
+ *   5. the sensor supervisor (rlarm_super.h, on unless super_on = 0) checks x against
+ *      the previous reading; once it latches, every step gives tau = 0 and
+ *      CTRL_FAULT_SENSOR (with the step's other flags) until ctrl_reset.
  * No allocation, no I/O, no data-dependent loop: every loop runs RLARM_INPUTS,
  * RLARM_CMAC_K or RLARM_JOINTS times.
  *
@@ -48,6 +51,7 @@
 #include <stdint.h>
 #include "rlarm_config.h"
 #include "rlarm_cmac.h"
+#include "rlarm_super.h"
 
 #ifndef RLARM_CTRL_LEARN
 #define RLARM_CTRL_LEARN 0
@@ -91,8 +95,9 @@
 #define CTRL_E_LAYOUT (-1) /* cmac_layout_init refused lo, width, q or size */
 #define CTRL_E_HASHED (-2) /* the descriptor's hashed flag disagrees with its layout */
 #define CTRL_E_FORMAT (-3) /* unknown format, or a mu table (or its scale) missing */
-#define CTRL_E_LIMITS (-4) /* a limit not finite, min > max, a bound not > 0, or so far
-                              outside the CMAC that its fine cell overflows 2^30 */
+#define CTRL_E_LIMITS (-4) /* a limit or a limit's width not finite, min > max, a bound
+                              not > 0, or so far outside the CMAC that its fine cell
+                              overflows 2^30 */
 #define CTRL_E_LEARN (-5)  /* learning needs all RLARM_FUNCS tables, or bad params */
 #define CTRL_E_CRC (-6)    /* the arrays' CRC-32 is not the descriptor's crc32: corrupted
                               flash (or tables edited after export) */
@@ -100,7 +105,9 @@
 /* Fault flags of one step (ORed; 0 = a good step). A step with any flag outputs 0 Nm. */
 #define CTRL_FAULT_NONFINITE 0x1u /* some input is NaN or infinite */
 #define CTRL_FAULT_RANGE 0x2u     /* some input outside the accepted box */
-#define CTRL_FAULT_TABLE 0x4u     /* a table gave a non-finite torque */
+#define CTRL_FAULT_TABLE 0x4u     /* a table gave a non-finite (or, int16, overflowing) torque */
+#define CTRL_FAULT_SENSOR 0x8u    /* the sensor supervisor has latched (rlarm_super.h):
+                                     every step until ctrl_reset */
 
 /* Trained tables, as compiled in (flash) or loaded (host). Read-only. */
 typedef struct {
@@ -143,6 +150,8 @@ typedef struct {
     uint32_t steps;           /* steps since reset */
     uint32_t faults;          /* faulted steps since reset */
     uint32_t last_fault;      /* CTRL_FAULT_* flags of the latest step */
+    super_t super;            /* the sensor supervisor (rlarm_super.h) */
+    uint32_t super_on;        /* 1 (ctrl_init's default, RLARM_CTRL_SUPER): it runs */
 #if RLARM_CTRL_LEARN
     agent_t agent;            /* the core agent; agent.learner.w is the RAM table */
     uint32_t learning;        /* 1 once ctrl_learn_init has attached the agent */
@@ -169,7 +178,8 @@ void ctrl_limits_default(ctrl_limits_t *lim);
  * check (CTRL_E_CRC): call it at boot, not in the control loop. */
 int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t *lim);
 
-/* Zero the counters (and, when learning, forget the pending visit and traces). */
+/* Zero the counters, reset the sensor supervisor (its latch cleared) and, when
+ * learning, forget the pending visit and traces. */
 void ctrl_reset(ctrl_instance_t *c);
 
 /* The K cells of x, equal to cmac_tiles(&c->layout, x, tiles) for every x inside

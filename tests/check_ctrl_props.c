@@ -249,6 +249,7 @@ START_TEST(random_extreme_inputs)
         for (int fmt = 0; fmt < 2; fmt++) {
             static ctrl_instance_t c;
             ck_assert_int_eq(ctrl_init(&c, fmt ? &ti : &tf, &lim), CTRL_OK);
+            c.super_on = 0u; /* independent readings, not a trajectory */
             drive(&c, fmt ? &ti : &tf, &n, 25000);
         }
     }
@@ -281,6 +282,7 @@ START_TEST(corrupted_tables)
     ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_E_CRC);
     tf.crc32 = ctrl_tables_crc32(&tf);
     ck_assert_int_eq(ctrl_init(&c, &tf, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     tally_t n;
     memset(&n, 0, sizeof n);
     drive(&c, &tf, &n, 20000);

@@ -96,10 +96,11 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         return CTRL_E_CRC;
     for (int j = 0; j < RLARM_JOINTS; j++)
         if (!finite_f(lim->th_min[j]) || !finite_f(lim->th_max[j]) ||
-            !(lim->th_min[j] <= lim->th_max[j]))
+            !(lim->th_min[j] <= lim->th_max[j]) || !finite_f(lim->th_max[j] - lim->th_min[j]))
             return CTRL_E_LIMITS;
-    if (!finite_f(lim->rate_max) || !(lim->rate_max > 0.0f) || !finite_f(lim->torque_max) ||
-        !(lim->torque_max > 0.0f))
+    /* the widths too: an infinite half-width would accept every finite input */
+    if (!finite_f(lim->rate_max) || !(lim->rate_max > 0.0f) || !finite_f(2.0f * lim->rate_max) ||
+        !finite_f(lim->torque_max) || !(lim->torque_max > 0.0f))
         return CTRL_E_LIMITS;
     c->tab = tab;
     c->lim = *lim;
@@ -129,6 +130,7 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
 #if RLARM_CTRL_LEARN
     c->learning = 0u;
 #endif
+    c->super_on = RLARM_CTRL_SUPER;
     ctrl_reset(c);
     return CTRL_OK;
 }
@@ -138,6 +140,7 @@ void ctrl_reset(ctrl_instance_t *c)
     c->steps = 0;
     c->faults = 0;
     c->last_fault = 0;
+    super_reset(&c->super);
 #if RLARM_CTRL_LEARN
     if (c->learning)
         agent_reset(&c->agent);
@@ -246,6 +249,8 @@ static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t 
     float t[RLARM_JOINTS];
     c->steps++;
     const uint32_t flags = check_input(c, x);
+    if (RLARM_CTRL_SUPER && c->super_on && super_check(&c->super, x, flags)) /* supervisor */
+        return fault(c, flags | CTRL_FAULT_SENSOR, tau);
     if (flags)
         return fault(c, flags, tau);
     tiles_fast(c, x, tiles, hashed);
@@ -263,6 +268,7 @@ static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t 
             for (int k = 0; k < RLARM_CMAC_K; k++)
                 sum += (int32_t)w[tiles[k]];
             acc = (float)sum * tab->scale[f];
+            bad |= (uint32_t)!finite_f(acc); /* a huge scale overflows: a bad table */
         } else {
             /* cmac_read's order and start value: bit-equal to the host */
             const float *w = tab->f32[f];
@@ -279,6 +285,8 @@ static inline __attribute__((always_inline)) uint32_t step_path(ctrl_instance_t 
     CTRL_UNROLL
     for (int j = 0; j < RLARM_JOINTS; j++)
         tau[j] = t[j];
+    if (RLARM_CTRL_SUPER && c->super_on)
+        super_output(&c->super, tau); /* the supervisor's record of the output */
     c->last_fault = 0;
     return 0;
 }

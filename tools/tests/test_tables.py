@@ -162,3 +162,18 @@ def test_agrees_with_c(tmp_path, size):
                                       weights=w))
     assert t.hashed == (size < 20736)
     np.testing.assert_array_equal(t.tiles(x), want)
+
+
+@pytest.mark.skipif(not os.environ.get("RLARM"), reason="needs RLARM=build/rlarm")
+def test_checkpoint_run_record(tmp_path):
+    """A checkpoint's run record (after the weights) is the trials per cycle and the
+    length and CRC-32 of the log it was written after; a tables file has none."""
+    out = tmp_path / "run"
+    subprocess.run([os.environ["RLARM"], "train", "--cycles", "2", "--trials", "20", "--size",
+                    "4096", "--out", str(out)], check=True, capture_output=True)
+    log = (out / "log.csv").read_bytes()
+    c = Tables.load(str(out / "checkpoint.bin"))
+    assert c.kind == "checkpoint" and c.cycles == 2
+    assert c.run == {"trials": 20, "log_crc": zlib.crc32(log) & 0xFFFFFFFF,
+                     "log_bytes": len(log)}
+    assert Tables.load(str(out / "tables.bin")).run is None

@@ -1,5 +1,6 @@
 /* cmd_tables_format.c - `rlarm tables-format`: the tables file's layout as JSON,
- * from TBL_HEADER_FIELDS (io/tables.h); tools/tables_format.json is its output. */
+ * from TBL_HEADER_FIELDS and TBL_RUN_FIELDS (io/tables.h); tools/tables_format.json
+ * is its output. */
 #include <stdio.h>
 
 #include "app/cli.h"
@@ -12,9 +13,26 @@ const cli_cmd_t cli_tables_format = {
     CMD, "print the tables file's layout as JSON",
     "Prints one JSON object: the magic, version, kinds, models, the header's fields in\n"
     "file order (name, type u32|u64|f32|chr, count, offset, meaning), the header's\n"
-    "bytes, then what follows it (the weights and the CRC-32). tools/rlarm_tables.py\n"
-    "reads this (as tools/tables_format.json, which make check compares).",
+    "bytes, then what follows it (the weights, a checkpoint's run record with its\n"
+    "fields and bytes, and the CRC-32). tools/rlarm_tables.py reads this (as\n"
+    "tools/tables_format.json, which make check compares).",
     NULL, 0, cmd_tables_format};
+
+/* The JSON objects of fields[0..n), offsets from 0; their bytes. */
+static unsigned print_fields(const tbl_field_t *fields, unsigned n)
+{
+    unsigned offset = 0;
+    for (unsigned i = 0; i < n; i++) {
+        const tbl_field_t *t = &fields[i];
+        printf("  {\"name\": \"%s\", \"type\": \"%s\", \"count\": %u, \"offset\": %u, "
+               "\"what\": ",
+               t->name, t->type, t->count, offset);
+        report_json_str(stdout, t->what);
+        printf("}%s\n", i + 1 < n ? "," : "");
+        offset += t->count * t->bytes;
+    }
+    return offset;
+}
 
 int cmd_tables_format(int argc, char **argv)
 {
@@ -33,19 +51,15 @@ int cmd_tables_format(int argc, char **argv)
     for (int j = 0; j < RLARM_JOINTS; j++)
         printf(", \"sigma%d\"", j + 1);
     fputs("],\n \"fields\": [\n", stdout);
-    unsigned offset = 0;
-    for (unsigned i = 0; i < tbl_n_fields; i++) {
-        const tbl_field_t *t = &tbl_fields[i];
-        printf("  {\"name\": \"%s\", \"type\": \"%s\", \"count\": %u, \"offset\": %u, "
-               "\"what\": ",
-               t->name, t->type, t->count, offset);
-        report_json_str(stdout, t->what);
-        printf("}%s\n", i + 1 < tbl_n_fields ? "," : "");
-        offset += t->count * t->bytes;
-    }
+    const unsigned head = print_fields(tbl_fields, tbl_n_fields);
     printf(" ],\n \"header_bytes\": %u,\n"
            " \"weights\": \"f32, size * F of them, cell-major: w[cell * F + f]\",\n"
+           " \"run_fields\": [\n",
+           head);
+    const unsigned run = print_fields(tbl_run_fields, tbl_n_run_fields);
+    printf(" ],\n \"run_bytes\": %u,\n"
+           " \"run_record\": \"checkpoints only, after the weights (offsets from its start)\",\n"
            " \"crc\": \"u32, CRC-32 (IEEE 802.3, zlib's crc32) of every byte before it\"}\n",
-           offset);
+           run);
     return 0;
 }
