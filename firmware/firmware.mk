@@ -43,7 +43,7 @@ FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
 # link ctrl.c without tables, keep the run-time path.
 FW_FIXED     := -DRLARM_CTRL_FIXED=1
 FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
-                firmware/core/reward.c firmware/ctrl/ctrl.c
+                firmware/core/reward.c firmware/ctrl/ctrl.c firmware/ctrl/super.c
 FW_APP_SRC   := firmware/pil/pil.c firmware/pil/bench.c
 CM_PORT      := firmware/port/cortex-m
 CM_SRC       := $(CM_PORT)/startup.c $(CM_PORT)/semihost.c $(CM_PORT)/cortex_m.c
@@ -142,7 +142,7 @@ $(FW)/rv/obj/start.o: $(RV_PORT)/start.S | deps-firmware
 	@mkdir -p $(dir $@)
 	$(RV_CC) $(RV_ARCH) -c $< -o $@
 RV_LINK = $(RV_CC) $(RV_ARCH) -nostdlib -T $(RV_PORT)/link.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments
-RV_APP  := firmware/ctrl/ctrl.c firmware/core/cmac.c $(RV_PORT)/board.c $(FW_APP_SRC)
+RV_APP  := firmware/ctrl/ctrl.c firmware/ctrl/super.c firmware/core/cmac.c $(RV_PORT)/board.c $(FW_APP_SRC)
 $(FW)/rv/rlarm_fw.elf: $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(FW_CORE_SRC) $(RV_APP)) $(RV_PORT)/link.ld
 	$(RV_LINK) -Wl,-Map=$(FW)/rv/rlarm_fw.map $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(RV_APP)) -lgcc -o $@
 firmware-riscv: $(FW)/rv/rlarm_fw.elf
@@ -183,15 +183,21 @@ pil: $(BUILD)/rlarm $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf
 BENCH_STEPS ?= 200
 BENCH_HASHED_TABLES ?= $(CK)/hashed/tables.bin
 BENCH_VARIANTS := f32 i16 hf32 hi16
-BENCH_CPUS     := m4 m4-Os m7 m0
+# m4-super: the Cortex-M4F -O2 step with the sensor supervisor (on by default in
+# the PIL images and in a user's build); the other images count the greedy step
+# alone (-DRLARM_CTRL_SUPER=0), which the targets are for, so that the
+# supervisor's cost shows as the difference.
+BENCH_CPUS     := m4 m4-super m4-Os m7 m0
 FW_EXPORT_hf32 := $(FW_EXPORT_f32)
 FW_EXPORT_hi16 := $(FW_EXPORT_i16)
 $(foreach v,hf32 hi16,$(eval $(call fw_export_rule,$(FW)/$(v),$(BENCH_HASHED_TABLES),$(FW_EXPORT_$(v)))))
 BENCH_ARCH_m4    := $(ARM_ARCH)
+BENCH_ARCH_m4-super := $(ARM_ARCH)
 BENCH_ARCH_m4-Os := $(ARM_ARCH) -Os
 BENCH_ARCH_m7    := -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
 BENCH_ARCH_m0    := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
 BENCH_QEMU_m4    := mps2-an386
+BENCH_QEMU_m4-super := mps2-an386
 BENCH_QEMU_m4-Os := mps2-an386
 BENCH_QEMU_m7    := mps2-an500
 BENCH_QEMU_m0    := microbit
@@ -210,7 +216,8 @@ BENCH_SRC := $(FW_CORE_SRC) $(CM_SRC) firmware/pil/bench.c \
 define bench_rule
 $(FW)/bench/$(1)/$(2)/obj/%.o: %.c $(FW)/$(2)/rlarm_tables_gen.h $(FW_HDRS) firmware/firmware.mk | deps-firmware
 	@mkdir -p $$(dir $$@)
-	$(ARM_CC) $(FW_CFLAGS) $(FW_FIXED) $(BENCH_ARCH_$(1)) -DBENCH_STEPS=$(BENCH_STEPS)u -I$(FW)/$(2) \
+	$(ARM_CC) $(FW_CFLAGS) $(FW_FIXED) $(BENCH_ARCH_$(1)) $(if $(filter m4-super,$(1)),,-DRLARM_CTRL_SUPER=0) \
+	    -DBENCH_STEPS=$(BENCH_STEPS)u -I$(FW)/$(2) \
 	    -I$(CM_PORT) -Ifirmware/pil -c $$< -o $$@
 $(FW)/bench/$(1)/$(2)/bench.elf: $(call obj,$(FW)/bench/$(1)/$(2)/obj,$(BENCH_SRC)) $(BOARD_DIR_mps2)/link.ld
 	$(ARM_CC) $(BENCH_ARCH_$(1)) -nostartfiles -L$(CM_PORT) -T $(BOARD_DIR_mps2)/link.ld -Wl,--gc-sections \

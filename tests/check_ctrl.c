@@ -55,6 +55,7 @@ START_TEST(float_equals_cmac_read)
     ctrl_instance_t c;
     fill(L, 5.0f);
     ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     for (int n = 0; n < 20000; n++) {
         float x[RLARM_INPUTS], tau[2], out[RLARM_FUNCS];
         uint32_t t1[RLARM_CMAC_K], t2[RLARM_CMAC_K];
@@ -85,7 +86,9 @@ START_TEST(int16_within_half_step)
     ctrl_instance_t cf, ci;
     fill(L, 4.0f);
     ck_assert_int_eq(ctrl_init(&cf, &tab_f.tab, &lim), CTRL_OK);
+    cf.super_on = 0u; /* independent readings, not a trajectory */
     ck_assert_int_eq(ctrl_init(&ci, &tab_i.tab, &lim), CTRL_OK);
+    ci.super_on = 0u; /* independent readings, not a trajectory */
     for (int j = 0; j < 2; j++) {
         /* every stored weight within half a step of its float */
         const float s = tab_i.tab.scale[RLARM_F_MU(j)];
@@ -153,6 +156,7 @@ START_TEST(safe_output)
     fill(&direct.layout, 19.0f);
     const ctrl_tables_t *t = _i % 2 ? &tab_i.tab : &tab_f.tab;
     ck_assert_int_eq(ctrl_init(&c, t, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     const int row = _i / 2;
     float x[RLARM_INPUTS] = {2.6f, 1.0f, 1.0f, -1.0f}, tau[2] = {7.0f, 7.0f};
     x[bad_inputs[row].input] = bad_inputs[row].value;
@@ -174,6 +178,7 @@ START_TEST(extremes_and_saturation)
     ctrl_instance_t c;
     fill(&direct.layout, 40.0f); /* sums up to 160 Nm: saturation certain */
     ck_assert_int_eq(ctrl_init(&c, _i ? &tab_i.tab : &tab_f.tab, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     int saturated = 0;
     for (int n = 0; n < 4096; n++) {
         float x[RLARM_INPUTS], tau[2];
@@ -204,11 +209,38 @@ START_TEST(nan_table)
     const float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f};
     uint32_t tiles[RLARM_CMAC_K];
     ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
     ctrl_tiles(&c, x, tiles);
     tab_f.f32[RLARM_F_MU(1)][tiles[2]] = NAN;
     float tau[2];
     ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
     ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
+}
+END_TEST
+
+/* An int16 table whose scale makes the sum overflow (a finite scale, a huge one):
+ * zero torque and CTRL_FAULT_TABLE, as the float path, not a saturated 20 Nm. */
+START_TEST(int16_overflow)
+{
+    ctrl_instance_t c;
+    ctrl_tables_t t;
+    fill(&direct.layout, 1.0f);
+    t = tab_i.tab;
+    t.scale[RLARM_F_MU(0)] = 3e38f;
+    t.crc32 = ctrl_tables_crc32(&t); /* a bad table as exported, not corrupted flash */
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
+    c.super_on = 0u; /* one reading */
+    const float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f};
+    float tau[2] = {7.0f, 7.0f};
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
+    ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
+    /* the largest scale that cannot overflow K full-scale cells still steps */
+    t.scale[RLARM_F_MU(0)] = 1e30f;
+    t.crc32 = ctrl_tables_crc32(&t);
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
+    c.super_on = 0u;
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
+    ck_assert(tau[0] == lim.torque_max);
 }
 END_TEST
 
@@ -266,7 +298,142 @@ START_TEST(init_checks)
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
     t.q[0]++;
     ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_LAYOUT);
+    /* finite limits whose width is not: with a CMAC so coarse that the fine cells do
+     * not overflow, only the width test refuses them (the half-width would be
+     * infinite and accept every finite angle) */
+    t = tab_f.tab;
+    t.width[0] = 1e30f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_OK);
+    l = lim;
+    l.th_min[0] = -3e38f;
+    l.th_max[0] = 3e38f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &l), CTRL_E_LIMITS);
+    t.width[2] = 1e30f;
+    l = lim;
+    l.th_min[1] = -3e38f;
+    l.th_max[1] = 3e38f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &l), CTRL_E_LIMITS);
+    t.width[1] = 1e30f;
+    l = lim;
+    l.rate_max = 2e38f; /* 2 * rate_max overflows */
+    ck_assert_int_eq(ctrl_init(&c, &t, &l), CTRL_E_LIMITS);
     ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
+    c.super_on = 0u; /* independent readings, not a trajectory */
+}
+END_TEST
+
+/* The refusals of ctrl_init one by one (each condition of its tests decides once). */
+START_TEST(init_each_limit)
+{
+    ctrl_instance_t c;
+    ctrl_tables_t t;
+    ctrl_limits_t l;
+    fill(&direct.layout, 1.0f);
+    t = tab_i.tab;
+    t.i16[RLARM_F_MU(1)] = NULL;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
+    t = tab_i.tab;
+    t.scale[RLARM_F_MU(1)] = 0.0f;
+    ck_assert_int_eq(ctrl_init(&c, &t, &lim), CTRL_E_FORMAT);
+    const float bad[] = {NAN, INFINITY, -INFINITY};
+    for (int k = 0; k < 3; k++) {
+        l = lim;
+        l.th_min[1] = bad[k];
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+        l = lim;
+        l.th_max[1] = bad[k];
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+        l = lim;
+        l.torque_max = bad[k];
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+        l = lim;
+        l.rate_max = bad[k];
+        ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+    }
+    l = lim;
+    l.rate_max = 0.0f;
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+    l = lim;
+    l.th_max[0] = 1e9f; /* only the upper end's fine cell overflows */
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &l), CTRL_E_LIMITS);
+}
+END_TEST
+
+/* Each of the four step paths (float32 and int16, direct and hashed): a good step,
+ * a bad table, and the supervisor's hook latched and off. */
+START_TEST(every_path)
+{
+    static ctab_t t;
+    const preset_t *p = _i & 2 ? &hashed : &direct;
+    const uint32_t fmt = _i & 1 ? CTRL_FMT_I16 : CTRL_FMT_F32;
+    ctrl_instance_t c;
+    fill(&p->layout, 1.0f);
+    ctab_build(&t, &p->layout, w, 0.02f, fmt, CTAB_MU);
+    ck_assert_int_eq(ctrl_init(&c, &t.tab, &lim), CTRL_OK);
+    ck_assert_uint_eq(c.path, (uint32_t)_i);
+    float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f}, tau[2];
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
+    x[0] = 3.6f; /* a jump: latched */
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_SENSOR);
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_SENSOR);
+    c.super_on = 0u;
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), 0u);
+    x[1] = 1e6f;
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_RANGE);
+    /* a table that overflows: NaN in a float cell, a huge int16 scale */
+    x[1] = 0.0f;
+    uint32_t tiles[RLARM_CMAC_K];
+    ctrl_tiles(&c, x, tiles);
+    if (fmt == CTRL_FMT_F32)
+        t.f32[RLARM_F_MU(0)][tiles[0]] = NAN;
+    else
+        t.tab.scale[RLARM_F_MU(0)] = 3e38f;
+    t.tab.crc32 = ctrl_tables_crc32(&t.tab); /* a table bad in use, not corrupted flash */
+    ck_assert_int_eq(ctrl_init(&c, &t.tab, &lim), CTRL_OK);
+    c.super_on = 0u;
+    t.i16[RLARM_F_MU(0)][tiles[0]] = 32767; /* int16: a full cell, so that it overflows */
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
+    ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
+    if (fmt == CTRL_FMT_F32)
+        t.f32[RLARM_F_MU(0)][tiles[0]] = -INFINITY;
+    for (int k = 0; k < RLARM_CMAC_K; k++)
+        t.i16[RLARM_F_MU(0)][tiles[k]] = -32767; /* and towards -inf */
+    ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
+}
+END_TEST
+
+/* On-line learning at its edges: tables without every function, int16 tables,
+ * parameters the agent refuses, a faulted reading, a table that gives NaN. */
+START_TEST(learn_edges)
+{
+    static ctab_t t;
+    static float ram[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
+    ctrl_instance_t c;
+    learner_params_t par = direct.params;
+    fill(&direct.layout, 0.1f);
+    ck_assert_int_eq(ctrl_init(&c, &tab_f.tab, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_learn_init(&c, &par, ram, 1u), CTRL_E_LEARN); /* mu only */
+    ctab_build(&t, &direct.layout, w, 0.02f, CTRL_FMT_I16, CTAB_ALL);
+    ck_assert_int_eq(ctrl_init(&c, &t.tab, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_learn_init(&c, &par, ram, 1u), CTRL_OK);
+    ck_assert_float_eq_tol(ram[RLARM_F_MU(0)], w[RLARM_F_MU(0)], t.tab.scale[RLARM_F_MU(0)]);
+    par.alpha = NAN;
+    ck_assert_int_eq(ctrl_learn_init(&c, &par, ram, 1u), CTRL_E_LEARN);
+    par = direct.params;
+    ctab_build(&t, &direct.layout, w, 0.02f, CTRL_FMT_F32, CTAB_ALL);
+    ck_assert_int_eq(ctrl_init(&c, &t.tab, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_learn_init(&c, &par, ram, 1u), CTRL_OK);
+    float x[RLARM_INPUTS] = {2.6f, 0.0f, 1.0f, 0.0f}, tau[2];
+    ck_assert_uint_eq(ctrl_learn_step(&c, x, 0.0f, AGENT_GO, tau), 0u);
+    x[0] = NAN;
+    ck_assert_uint_eq(ctrl_learn_step(&c, x, 0.0f, AGENT_GO, tau),
+                      CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE);
+    x[0] = 2.6f;
+    uint32_t tiles[RLARM_CMAC_K];
+    ctrl_tiles(&c, x, tiles);
+    ram[tiles[0] * RLARM_FUNCS + RLARM_F_MU(1)] = NAN;
+    ck_assert_uint_eq(ctrl_learn_step(&c, x, 0.0f, AGENT_GO, tau), CTRL_FAULT_TABLE);
+    ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
 }
 END_TEST
 
@@ -323,6 +490,7 @@ Suite *ctrl_suite(void)
     tcase_add_loop_test(core, float_equals_cmac_read, 0, 2);
     tcase_add_loop_test(core, int16_within_half_step, 0, 2);
     tcase_add_test(core, quantize_rule);
+    tcase_add_test(core, int16_overflow);
     suite_add_tcase(s, core);
     TCase *limits = tcase_create("limits");
     tcase_add_checked_fixture(limits, setup, NULL);
@@ -333,6 +501,9 @@ Suite *ctrl_suite(void)
     tcase_add_test(limits, init_checks);
     tcase_add_test(limits, crc32_values);
     tcase_add_loop_test(limits, corrupt_array_refused, 0, 2);
+    tcase_add_test(limits, init_each_limit);
+    tcase_add_loop_test(limits, every_path, 0, 4);
+    tcase_add_test(limits, learn_edges);
     suite_add_tcase(s, limits);
     return s;
 }

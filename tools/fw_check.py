@@ -21,7 +21,7 @@
  3. the images build: MPS2 AN386 and STM32F405 (float32, int16), the on-line
     learning image, RISC-V (qemu virt).
  4. no hosted symbol, in every image: the core and control objects
-    (firmware/core/*.o, ctrl.o) have no undefined symbol but each other's,
+    (firmware/core/*.o, ctrl.o, super.o) have no undefined symbol but each other's,
     memcpy/memset and libm's expf, fabsf (the reward's, which no image links),
     and no image defines or references __errno, impure_data, malloc, printf and
     friends.
@@ -63,7 +63,8 @@ IMAGES = (("f32", "arm"), ("i16", "arm"), ("stm32-f32", "arm"), ("stm32-i16", "a
           ("learn", "arm"), ("rv", "rv"))
 # The reward (trainer-side: no image links it; the image check proves it) calls libm.
 LIBM_REWARD = {"expf", "fabsf"}
-CORE_OBJS = ("core/agent.o", "core/cmac.o", "core/learner.o", "core/prng.o", "core/reward.o", "ctrl/ctrl.o")
+CORE_OBJS = ("core/agent.o", "core/cmac.o", "core/learner.o", "core/prng.o", "core/reward.o",
+             "ctrl/ctrl.o", "ctrl/super.o")
 FAILS = []
 PIL_SHORT = 20  # starts of the short PIL runs (STM32F405, RISC-V)
 
@@ -93,7 +94,7 @@ def round_trip(tables_path, fmt, tmp):
     for build, defs in (("run-time", []), ("fixed", ["-DRLARM_CTRL_FIXED=1"])):
         exes[build] = os.path.join(d, "probe_" + build)
         r = run(["gcc"] + STRICT + defs + ["-O2", "-I" + d, "tests/fw/export_probe.c",
-                                           "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o",
+                                           "firmware/ctrl/ctrl.c", "firmware/ctrl/super.c", "firmware/core/cmac.c", "-o",
                                            exes[build], "-lm"])
         check(r.returncode == 0, "probe (%s layout) compiles with the %s header%s" % (
             build, fmt, "" if r.returncode == 0 else "\n" + r.stderr[-2000:]))
@@ -143,7 +144,7 @@ def round_trip(tables_path, fmt, tmp):
     for build, defs in (("run-time", []), ("fixed", ["-DRLARM_CTRL_FIXED=1"])):
         exe = exes[build] + "_bad"
         r = run(["gcc"] + STRICT + defs + ["-O2", "-I" + bad, "tests/fw/export_probe.c",
-                                           "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o", exe,
+                                           "firmware/ctrl/ctrl.c", "firmware/ctrl/super.c", "firmware/core/cmac.c", "-o", exe,
                                            "-lm"])
         rb = run([exe], input="") if r.returncode == 0 else r
         check(r.returncode == 0 and rb.returncode == 1 and "init failed %d" % CTRL_E_CRC in rb.stdout,

@@ -8,6 +8,8 @@ the C code does it, vectorized over any number of states:
     t = Tables.load("runs/last/tables.bin")   # checks magic, version, sizes, CRC-32
     out = t.read(x)       # x[..., 4] = (theta1, theta1dot, theta2, theta2dot)
     V, mu1, mu2, s1, s2 = np.moveaxis(out, -1, 0)
+    t.run                 # a checkpoint's run record by name (trials, log_crc,
+                          # log_bytes), None for tables
 
 Quantization of input i (per state, float32): fine cell
     f = floor((x - lo) * (K / width))  clamped to [0, K*q - 1], NaN -> 0,
@@ -34,6 +36,7 @@ MODELS = dict(enumerate(FORMAT["models"]))
 FUNC_NAMES = tuple(FORMAT["functions"])
 JOINTS = FORMAT["joints"]
 HEADER_BYTES = FORMAT["header_bytes"]
+RUN_BYTES = FORMAT["run_bytes"]
 _CODE = {"u32": "I", "u64": "Q", "f32": "f"}        # struct's codes
 _DTYPE = {"u32": "<u4", "u64": "<u8", "f32": "<f4"}  # numpy's
 # header fields whose Python name differs (a keyword, or the paper's letters)
@@ -106,7 +109,9 @@ class Tables:
         if not 1 <= K <= 64:
             raise TablesError("%s: K = %d not in 1..64" % (name, K))
         N = 2 * joints
-        total = HEADER_BYTES + 4 * size * F + 4
+        # a checkpoint carries its run record (trials, log CRC, log bytes) after the weights
+        run = RUN_BYTES if KINDS.get(kind) == "checkpoint" else 0
+        total = HEADER_BYTES + 4 * size * F + run + 4
         if len(data) != total:
             raise TablesError("%s: %d bytes, a file of %d cells x %d functions has %d"
                               % (name, len(data), size, F, total))
@@ -119,6 +124,9 @@ class Tables:
         q = h["q"].astype(np.int64)
         preset = h["preset"].split(b"\0", 1)[0].decode("ascii", "replace")
         w = np.frombuffer(data, "<f4", size * F, HEADER_BYTES).astype(np.float32).reshape(size, F)
+        # the run record, by name (None in a tables file)
+        run_record = (unpack_fields(FORMAT["run_fields"], data, HEADER_BYTES + 4 * size * F)
+                      if run else None)
 
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(width)) and np.all(width > 0)):
             raise TablesError("%s: lo must be finite and width finite and > 0" % name)
@@ -137,7 +145,8 @@ class Tables:
         meta = {_ATTR.get(k, k): v for k, v in h.items() if k != "magic"}
         meta.update(name=name, kind=KINDS[kind], N=N, lo=lo.copy(), width=width.copy(), q=q,
                     cells=cells, stride=stride, scale=(np.float32(K) / width).astype(np.float32),
-                    preset=preset, model=MODELS.get(h["model"], str(h["model"])), crc=crc)
+                    preset=preset, model=MODELS.get(h["model"], str(h["model"])), crc=crc,
+                    run=run_record)
         return cls(meta, w)
 
     # ---- the CMAC ----------------------------------------------------------------
@@ -179,12 +188,12 @@ class Tables:
                    "hashed" if self.hashed else "direct", self.cycles))
 
 
-def unpack_header(data):
-    """The header fields of data (FORMAT's list) by name: numbers (numpy arrays
-    for fields of several), bytes for chr fields."""
+def unpack_fields(fields, data, base=0):
+    """Fields (a FORMAT list, offsets from base) of data by name: numbers (numpy
+    arrays for fields of several), bytes for chr fields."""
     h = {}
-    for f in FORMAT["fields"]:
-        n, off = f["count"], f["offset"]
+    for f in fields:
+        n, off = f["count"], base + f["offset"]
         if f["type"] == "chr":
             h[f["name"]] = bytes(data[off:off + n])
         elif n == 1:
@@ -192,6 +201,11 @@ def unpack_header(data):
         else:
             h[f["name"]] = np.frombuffer(data, _DTYPE[f["type"]], n, off).copy()
     return h
+
+
+def unpack_header(data):
+    """The header fields of data by name (unpack_fields of FORMAT's list)."""
+    return unpack_fields(FORMAT["fields"], data)
 
 
 def pack_header(h):

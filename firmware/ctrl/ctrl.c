@@ -196,10 +196,11 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         return CTRL_E_CRC;
     for (int j = 0; j < RLARM_JOINTS; j++)
         if (!finite_f(lim->th_min[j]) || !finite_f(lim->th_max[j]) ||
-            !(lim->th_min[j] <= lim->th_max[j]))
+            !(lim->th_min[j] <= lim->th_max[j]) || !finite_f(lim->th_max[j] - lim->th_min[j]))
             return CTRL_E_LIMITS;
-    if (!finite_f(lim->rate_max) || !(lim->rate_max > 0.0f) || !finite_f(lim->torque_max) ||
-        !(lim->torque_max > 0.0f))
+    /* the widths too: an infinite half-width would accept every finite input */
+    if (!finite_f(lim->rate_max) || !(lim->rate_max > 0.0f) || !finite_f(2.0f * lim->rate_max) ||
+        !finite_f(lim->torque_max) || !(lim->torque_max > 0.0f))
         return CTRL_E_LIMITS;
     c->tab = tab;
     c->lim = *lim;
@@ -227,6 +228,7 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
 #if RLARM_CTRL_LEARN
     c->learning = 0u;
 #endif
+    c->super_on = RLARM_CTRL_SUPER;
     ctrl_reset(c);
     return CTRL_OK;
 }
@@ -236,6 +238,7 @@ void ctrl_reset(ctrl_instance_t *c)
     c->steps = 0;
     c->faults = 0;
     c->last_fault = 0;
+    super_reset(&c->super);
 #if RLARM_CTRL_LEARN
     if (c->learning)
         agent_reset(&c->agent);
@@ -384,6 +387,8 @@ static uint32_t out_of_range(ctrl_instance_t *c, const uint32_t b[RLARM_JOINTS],
         return fault(c, CTRL_FAULT_TABLE, tau);
     for (int j = 0; j < RLARM_JOINTS; j++)
         tau[j] = saturate(u2f(b[j]), c->lim.torque_max);
+    if (RLARM_CTRL_SUPER && c->super_on)
+        super_output(&c->super, tau); /* the supervisor's record of the output */
     c->last_fault = 0;
     return 0;
 }
@@ -407,6 +412,8 @@ static RLARM_ALWAYS_INLINE uint32_t step_path(ctrl_instance_t *c, const ctrl_fas
     uint32_t off[RLARM_CMAC_K], b[RLARM_JOINTS];
     c->steps++;
     const uint32_t flags = check_input(c, x);
+    if (RLARM_CTRL_SUPER && c->super_on && super_check(&c->super, x, flags)) /* supervisor */
+        return fault(c, flags | CTRL_FAULT_SENSOR, tau);
     if (flags)
         return fault(c, flags, tau);
     tiles_fast(P, x, off, hashed, i16 ? (uint32_t)sizeof(int16_t) : (uint32_t)sizeof(float));
@@ -436,6 +443,8 @@ static RLARM_ALWAYS_INLINE uint32_t step_path(ctrl_instance_t *c, const ctrl_fas
     RLARM_UNROLL
     for (int j = 0; j < RLARM_JOINTS; j++)
         tau[j] = u2f(b[j]);
+    if (RLARM_CTRL_SUPER && c->super_on)
+        super_output(&c->super, tau); /* the supervisor's record of the output */
     c->last_fault = 0;
     return 0;
 }

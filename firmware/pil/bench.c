@@ -22,8 +22,18 @@ uint32_t bench_run(ctrl_instance_t *c, uint32_t n, uint32_t (*counter)(void), ui
         for (int i = 0; i < RLARM_INPUTS; i++) {
             seed = seed * 1664525u + 1013904223u;
             const float u = (float)(seed >> 8) * (1.0f / 16777216.0f);
-            x[i] = c->in_lo[i] + (c->in_hi[i] - c->in_lo[i]) * u;
+            /* rates within +/-20 rad/s; angles 20 rad/s x one period inside the box,
+             * so that the second reading of the pair stays in it */
+            const float m = i % 2 ? 0.5f * (c->in_hi[i] - c->in_lo[i]) - 20.0f : 20.0f * SUPER_DT;
+            x[i] = c->in_lo[i] + m + (c->in_hi[i] - c->in_lo[i] - 2.0f * m) * u;
         }
+        /* the timed step is the second of a pair of readings that the sensor
+         * supervisor accepts (a reading after ctrl_reset, then one a period later
+         * on the same rates), so that the count includes all its checks */
+        ctrl_reset(c);
+        (void)ctrl_step(c, x, tau);
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            x[2 * j] += x[2 * j + 1] * SUPER_DT;
         const uint32_t c0 = counter ? counter() : 0u;
         bench_begin();
         faults += ctrl_step(c, x, tau) != 0u;

@@ -18,7 +18,9 @@ void bench_begin(void) __attribute__((noinline));
 void bench_end(void) __attribute__((noinline));
 
 /* n greedy steps of c (ctrl_init has accepted its tables) at states spread over
- * its accepted box (a 32-bit LCG), each call between bench_begin and bench_end;
+ * its accepted box (a 32-bit LCG), rates within +/-20 rad/s, each the second of a
+ * pair of readings the sensor supervisor accepts (ctrl_reset before each pair),
+ * each timed call between bench_begin and bench_end;
  * with a counter, it is read before bench_begin and after bench_end, and
  * *cmin, *cmax get the least and the most difference (0 and 0 without one).
  * Returns the number of faulted steps. */

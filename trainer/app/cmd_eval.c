@@ -10,6 +10,7 @@
 #include "app/evalset.h"
 #include "app/report.h"
 #include "io/csv.h"
+#include "io/fio.h"
 #include "io/path.h"
 #include "io/tables.h"
 #include "learn/eval.h"
@@ -39,6 +40,15 @@ static int listed(const char *list, const char *name)
     return 0;
 }
 
+/* Is the name p[0..len) one of the n starts? */
+static int listed_start(const eval_start_t *st, int n, const char *p, size_t len)
+{
+    for (int i = 0; i < n; i++)
+        if (strlen(st[i].name) == len && !strncmp(p, st[i].name, len))
+            return 1;
+    return 0;
+}
+
 /* --trace: "all", or comma-separated names of starts. 0, or -1 after printing the
  * error. */
 static int check_trace(const char *list, const eval_start_t *st, int n)
@@ -48,10 +58,7 @@ static int check_trace(const char *list, const eval_start_t *st, int n)
     for (const char *p = list;;) {
         const char *c = strchr(p, ',');
         const size_t len = c ? (size_t)(c - p) : strlen(p);
-        int found = 0;
-        for (int i = 0; i < n && !found; i++)
-            found = strlen(st[i].name) == len && !strncmp(p, st[i].name, len);
-        if (!found)
+        if (!listed_start(st, n, p, len))
             return cli_error(CMD, "--trace: '%.*s' is not a start (allowed: all, motion1, "
                                   "motion2, gridNNN, randNNNN; comma-separated)",
                              (int)(len < 40 ? len : 40), p);
@@ -93,39 +100,64 @@ const cli_cmd_t cli_eval = {
     "(and N random starts) and prints the rates.",
     eval_opts, sizeof eval_opts / sizeof eval_opts[0], cmd_eval};
 
-int cmd_eval(int argc, char **argv)
+/* The default trace list with --out: Section 8.4's two motions, for the figures,
+ * each only when the scenario allows it as a start (a note says which is left out). */
+static const char *default_traces(const eval_start_t *st, int n, char *buf, size_t len)
 {
-    eval_opts_t o = {"runs/last/tables.bin", NULL, NULL, NULL, 0, 1, 0};
-    const int prc = cli_parse(&cli_eval, argc, argv, &o, NULL);
-    if (prc != 0)
-        return cli_exit(prc);
-    const char *tables = o.tables, *out = o.out, *trace = o.trace, *scn_path = o.scenario;
-    const long n_random = o.n_random, seed = o.seed;
-    const int summary = o.summary;
-    if (evalset_open(&set, CMD, tables, scn_path, (int)n_random, (unsigned long)seed) != 0)
+    static const char *const motions[] = {"motion1", "motion2"};
+    buf[0] = '\0';
+    for (int m = 0; m < 2; m++) {
+        if (listed_start(st, n, motions[m], strlen(motions[m])))
+            snprintf(buf + strlen(buf), len - strlen(buf), "%s%s", buf[0] ? "," : "", motions[m]);
+        else
+            fprintf(stderr, "rlarm %s: note: %s is not a start of this scenario (not "
+                            "collision-free, or at the destination): no trace of it\n",
+                    CMD, motions[m]);
+    }
+    return buf[0] ? buf : NULL;
+}
+
+/* One trace file DIR/trace_NAME.csv, written atomically. 0, or 1 after the message. */
+static int run_traced(const char *out, const scenario_t *scn, const eval_start_t *st,
+                      eval_greedy_t *g, eval_result_t *res)
+{
+    static fio_file_t tf;
+    char path[IO_PATH_MAX], err[IO_PATH_MAX + 200];
+    snprintf(path, sizeof path, "%s/trace_%s.csv", out, st->name);
+    if (fio_open(&tf, path, FIO_ATOMIC, err, sizeof err) != 0)
+        return cli_fail(CMD, 1, "%s", err);
+    fio_put(&tf, csv_trace_header, strlen(csv_trace_header));
+    eval_run(scn, st, eval_greedy, g, csv_trace_row, &tf, res);
+    if (fio_commit(&tf, err, sizeof err) != 0)
+        return cli_fail(CMD, 1, "%s", err);
+    return 0;
+}
+
+/* Everything after the options and the lock: load, evaluate, write DIR's files
+ * (each atomically), print the rates. */
+static int eval_run_all(const eval_opts_t *o)
+{
+    const char *out = o->out, *trace = o->trace;
+    if (evalset_open(&set, CMD, o->tables, o->scenario, (int)o->n_random,
+                     (unsigned long)o->seed) != 0)
         return EXIT_BADARG;
     const scenario_t *scn = &set.scn;
     const tbl_meta_t *meta = &set.meta;
     const eval_start_t *starts = set.starts;
     const int n = set.n;
-    char err[512];
+    char err[IO_PATH_MAX + 200], dflt[32];
     if (out && !trace)
-        trace = "motion1,motion2"; /* Section 8.4's two motions, for the figures */
+        trace = default_traces(starts, n, dflt, sizeof dflt);
     if (trace && check_trace(trace, starts, n) != 0)
         return EXIT_BADARG;
     eval_greedy_t g = {&meta->layout, set.w};
     for (int i = 0; i < n; i++) {
-        FILE *tf = NULL;
         if (out && listed(trace, starts[i].name)) {
-            char path[IO_PATH_MAX];
-            snprintf(path, sizeof path, "%s/trace_%s.csv", out, starts[i].name);
-            if (!(tf = fopen(path, "w")))
-                return cli_fail(CMD, 1, "%s: cannot write: %s", path, strerror(errno));
-            fputs(csv_trace_header, tf);
+            if (run_traced(out, scn, &starts[i], &g, &results[i]) != 0)
+                return 1;
+        } else {
+            eval_run(scn, &starts[i], eval_greedy, &g, NULL, NULL, &results[i]);
         }
-        eval_run(scn, &starts[i], eval_greedy, &g, tf ? csv_trace_row : NULL, tf, &results[i]);
-        if (tf && fclose(tf) != 0)
-            return cli_fail(CMD, 1, "trace: write failed");
     }
     if (out && csv_eval_write(out, starts, results, n, err, sizeof err) != 0)
         return cli_fail(CMD, 1, "%s", err);
@@ -133,24 +165,45 @@ int cmd_eval(int argc, char **argv)
     rep.dir = out;
     rep.preset = meta->preset;
     report_set_eval(&rep, starts, results, n);
-    if (summary && report_read_log(&rep, cycles, TRAIN_MAX_CYCLES, err, sizeof err) != 0)
+    if (o->summary && report_read_log(&rep, cycles, TRAIN_MAX_CYCLES, err, sizeof err) != 0)
         return cli_fail(CMD, 1, "%s", err);
-    char spath[IO_PATH_MAX];
-    FILE *sf = NULL;
-    if (out) {
+    /* The text once in memory: stdout and DIR/summary.txt get the same bytes. */
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (!f)
+        return cli_fail(CMD, 1, "out of memory");
+    fprintf(f, "%s, seed %llu, %u cycles, %s model, %u cells%s: greedy evaluation\n",
+            meta->preset, (unsigned long long)meta->seed, meta->cycles,
+            arm_model_name[meta->model], meta->layout.size,
+            meta->layout.hashed ? " (hashed)" : "");
+    report_eval_text(f, &rep);
+    if (o->summary)
+        report_curve_text(f, &rep);
+    int rc = fclose(f) != 0 ? cli_fail(CMD, 1, "out of memory") : 0;
+    if (rc == 0 && (fwrite(text, 1, len, stdout) != len || fflush(stdout) != 0))
+        rc = cli_fail(CMD, 1, "stdout: cannot write: %s", strerror(errno));
+    if (rc == 0 && out) {
+        char spath[IO_PATH_MAX];
         snprintf(spath, sizeof spath, "%s/summary.txt", out);
-        sf = fopen(spath, "w");
+        if (fio_write_file(spath, text, len, err, sizeof err) != 0)
+            rc = cli_fail(CMD, 1, "%s", err);
     }
-    for (FILE *f = stdout; f; f = (f == stdout ? sf : NULL)) {
-        fprintf(f, "%s, seed %llu, %u cycles, %s model, %u cells%s: greedy evaluation\n",
-                meta->preset, (unsigned long long)meta->seed, meta->cycles,
-                arm_model_name[meta->model], meta->layout.size,
-                meta->layout.hashed ? " (hashed)" : "");
-        report_eval_text(f, &rep);
-        if (summary)
-            report_curve_text(f, &rep);
-    }
-    if (sf)
-        fclose(sf);
-    return 0;
+    free(text);
+    return rc;
+}
+
+int cmd_eval(int argc, char **argv)
+{
+    eval_opts_t o = {"runs/last/tables.bin", NULL, NULL, NULL, 0, 1, 0};
+    const int prc = cli_parse(&cli_eval, argc, argv, &o, NULL);
+    if (prc != 0)
+        return cli_exit(prc);
+    char err[IO_PATH_MAX + 200];
+    const int lock = o.out ? fio_lock_dir(o.out, err, sizeof err) : -1;
+    if (o.out && lock < 0)
+        return cli_error(CMD, "%s", err);
+    const int rc = eval_run_all(&o);
+    fio_unlock(lock);
+    return rc;
 }

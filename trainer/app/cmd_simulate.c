@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "app/cli.h"
+#include "io/fio.h"
 #include "io/numlist.h"
 #include "io/path.h"
 #include "sim/arm.h"
@@ -23,6 +24,7 @@
 #define SIM_MAX_TORQUE 1e4  /* Nm */
 #define SIM_MAX_ANGLE 1e3   /* rad */
 #define SIM_MAX_RATE 1e4    /* rad/s */
+#define SIM_MAX_WORK 1e8    /* RK4 substeps of one run (steps x dt / substep): minutes */
 
 /* Options as parsed. */
 typedef struct {
@@ -59,7 +61,9 @@ const cli_cmd_t cli_simulate = {
     "and prints CSV on stdout: step,t,theta1,theta1dot,theta2,theta2dot,tip_x,tip_y for\n"
     "steps 0..N, every number as %.17g. Angles rad, rates rad/s, torques Nm, tip m.\n"
     "The arm is free: no obstacles, no joint limits, no destination, and no torque\n"
-    "saturation (the given torques are applied as they are).",
+    "saturation (the given torques are applied as they are). At most 1e8 substeps\n"
+    "(steps x dt / substep) per run; the run stops with an error (exit 1) at the\n"
+    "first state that is not finite.",
     sim_opts, sizeof sim_opts / sizeof sim_opts[0], cmd_simulate};
 
 /* What the table cannot say: the angles' bound, one torque source, dt / substep. */
@@ -76,43 +80,53 @@ static int check_opts(const sim_opts_t *o, unsigned long given)
                          "--substep: %g must divide --dt = %g a whole number of times "
                          "(allowed: 1 to 1000000)",
                          o->substep, o->dt);
+    if ((double)o->steps * floor(r + 0.5) > SIM_MAX_WORK)
+        return cli_error(SIM_CMD, "--steps: %ld steps of %.0f substeps each are more than %g "
+                                  "substeps (allowed: steps x dt / substep <= %g)",
+                         o->steps, floor(r + 0.5), SIM_MAX_WORK, SIM_MAX_WORK);
     return 0;
 }
 
-/* One "tau1,tau2" line (a trailing newline or CR allowed). */
-static int parse_torque_line(char *line, double tau[2])
+/* One "tau1,tau2" line, its line ending already removed. */
+static int parse_torque_line(const char *line, double tau[2])
 {
-    size_t n = strlen(line);
-    while (n > 0 && (line[n - 1] == '\n' || line[n - 1] == '\r'))
-        line[--n] = '\0';
     if (numlist_parse(line, 2, 0, tau) != 0)
         return -1;
     return fabs(tau[0]) > SIM_MAX_TORQUE || fabs(tau[1]) > SIM_MAX_TORQUE ? -1 : 0;
 }
 
-/* Reads n torque pairs from path into tau (2 n doubles). 0, 1 (I/O) or 2 (bad file). */
+/* Reads n torque pairs from path into tau (2 n doubles): lines of any length, each
+ * clean text (fio_text_line: a byte-order mark and CR LF endings are taken). 0, or
+ * 2 after the message (a bad file, or one that cannot be read). */
 static int read_torques(const char *path, long n, double *tau)
 {
-    char buf[256];
-    FILE *fp = fopen(path, "r");
-    if (fp == NULL) {
-        cli_error(SIM_CMD, "--torques: cannot open '%s'", path);
-        return EXIT_BADARG;
-    }
-    for (long k = 0; k < n; k++) {
-        if (fgets(buf, sizeof buf, fp) == NULL) {
-            fclose(fp);
-            return cli_error(SIM_CMD, "--torques: %s:%ld: missing line: the file has %ld lines, "
-                                      "--steps needs %ld", path, k + 1, k, n);
+    char err[IO_PATH_MAX + 200], why[160];
+    FILE *fp = fio_open_read(path, "r", err, sizeof err);
+    if (fp == NULL)
+        return cli_error(SIM_CMD, "--torques: %s", err);
+    char *buf = NULL;
+    size_t cap = 0;
+    int rc = 0;
+    for (long k = 0; k < n && rc == 0; k++) {
+        const ssize_t got = getline(&buf, &cap, fp);
+        size_t len = got < 0 ? 0 : (size_t)got;
+        const char *bad = got < 0 ? NULL : fio_text_line(buf, &len, k == 0, why, sizeof why);
+        if (got < 0)
+            rc = cli_error(SIM_CMD, "--torques: %s:%ld: missing line: the file has %ld lines, "
+                                    "--steps needs %ld", path, k + 1, k, n);
+        else if (bad)
+            rc = cli_error(SIM_CMD, "--torques: %s:%ld: %s", path, k + 1, bad);
+        else {
+            while (len > 0 && (buf[len - 1] == '\n' || buf[len - 1] == '\r'))
+                buf[--len] = '\0';
+            if (parse_torque_line(buf, tau + 2 * k) != 0)
+                rc = cli_error(SIM_CMD, "--torques: %s:%ld: not 'tau1,tau2' with each in [%g, "
+                                        "%g] Nm", path, k + 1, -SIM_MAX_TORQUE, SIM_MAX_TORQUE);
         }
-        if (parse_torque_line(buf, tau + 2 * k) != 0) {
-            fclose(fp);
-            return cli_error(SIM_CMD, "--torques: %s:%ld: not 'tau1,tau2' with each in [%g, %g] Nm",
-                             path, k + 1, -SIM_MAX_TORQUE, SIM_MAX_TORQUE);
-        }
     }
+    free(buf);
     fclose(fp);
-    return 0;
+    return rc;
 }
 
 static void print_row(long step, double t, const arm_state_t *st)
@@ -138,6 +152,14 @@ static int run(const sim_opts_t *o, const double *tau)
     print_row(0, 0.0, &st);
     for (long k = 0; k < o->steps; k++) {
         arm_step(&scn, &st, tau != NULL ? tau + 2 * k : o->torque, 1, &ev);
+        if (!(isfinite(st.th[0]) && isfinite(st.thd[0]) && isfinite(st.th[1]) &&
+              isfinite(st.thd[1]))) {
+            fflush(stdout);
+            fprintf(stderr, "rlarm %s: step %ld: the state is not finite (the arm spun up "
+                            "without bound: smaller --substep or torques); stopped\n",
+                    SIM_CMD, k + 1);
+            return 1;
+        }
         print_row(k + 1, (double)(k + 1) * scn.dt, &st);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
