@@ -20,6 +20,7 @@
 # sees its hardware; only a board links the target's C library (memcpy, memset).
 
 FW          := $(BUILD)/fw
+CK          := $(FW)/ck
 ARM_PREFIX  ?= arm-none-eabi-
 ARM_CC      := $(ARM_PREFIX)gcc
 ARM_SIZE    := $(ARM_PREFIX)size
@@ -37,12 +38,20 @@ FW_OPT      ?= -O2
 # not newlib's call, which sets errno and links __errno and its 1 KB impure_data.
 FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
                -fno-math-errno -ffunction-sections -fdata-sections -Iinclude -Ifirmware/port
+# The images' controller takes the layout and format of their rlarm_tables_gen.h
+# (on the include path) as compile-time constants; the host, and the probes that
+# link ctrl.c without tables, keep the run-time path.
+FW_FIXED     := -DRLARM_CTRL_FIXED=1
 FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
-                firmware/core/reward.c firmware/ctrl/ctrl.c
-FW_APP_SRC   := firmware/pil/pil.c
+                firmware/core/reward.c firmware/ctrl/ctrl.c firmware/ctrl/super.c
+FW_APP_SRC   := firmware/pil/pil.c firmware/pil/bench.c
 CM_PORT      := firmware/port/cortex-m
 CM_SRC       := $(CM_PORT)/startup.c $(CM_PORT)/semihost.c $(CM_PORT)/cortex_m.c
 RV_PORT      := firmware/port/riscv-virt
+# Every firmware object depends on the public headers and the ports' (the
+# instance's layout, the config): a changed header rebuilds all of them.
+FW_HDRS      := $(wildcard include/*.h firmware/pil/*.h firmware/port/*.h firmware/port/*/*.h \
+                          $(RV_PORT)/include/*.h)
 
 # Boards: port folder, sources, compile flags, qemu machine.
 BOARD_DIR_mps2   := firmware/port/mps2-an386
@@ -92,9 +101,9 @@ export: $(foreach v,$(FW_VARIANTS),$(FW)/$(v)/rlarm_tables_gen.h)
 # fw_image_rule DIR, HEADER_DIR, BOARD, EXTRA_DEFS: DIR/rlarm_fw.{elf,bin,map}; every
 # object keeps its -fstack-usage (.su) and call graph (.ci) beside it for the stack bound.
 define fw_image_rule
-$(1)/obj/%.o: %.c $(2)/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
+$(1)/obj/%.o: %.c $(2)/rlarm_tables_gen.h $(FW_HDRS) firmware/firmware.mk | deps-firmware
 	@mkdir -p $$(dir $$@)
-	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) $(BOARD_DEFS_$(3)) $(4) -I$(2) -I$(CM_PORT) \
+	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) $(FW_FIXED) $(BOARD_DEFS_$(3)) $(4) -I$(2) -I$(CM_PORT) \
 	    -I$(BOARD_DIR_$(3)) -fstack-usage -fcallgraph-info=su -c $$< -o $$@
 $(1)/rlarm_fw.elf: $(call obj,$(1)/obj,$(FW_CORE_SRC) $(FW_APP_SRC) $(BOARD_SRC_$(3))) \
                    $(BOARD_DIR_$(3))/link.ld $(CM_PORT)/sections.ld
@@ -156,24 +165,28 @@ pil-3link: $(BUILD)/rlarm3 $(FW3_ELFS)
 	        --firmware $(FW)/$$v/rlarm_fw.elf --qemu $(QEMU_ARM) $(PIL_ARGS) || exit 1; \
 	done
 
-bench-fw-3link: $(FW3_ELFS) | deps-pil
+# The two-link targets do not apply: the three-link bench images are measured only.
+BENCH_DEFS_f32-3link := $(FW3_DEFS)
+BENCH_DEFS_i16-3link := $(FW3_DEFS)
+bench-fw-3link: $(FW3_ELFS) $(foreach v,$(FW3_VARIANTS),$(FW)/bench/m4/$(v)/bench.elf) | deps-pil
 	@for v in $(FW3_VARIANTS); do \
-	    $(PYTHON) tools/fw_report.py bench $(FW)/$$v --qemu $(QEMU_ARM) --steps $(BENCH_STEPS) \
-	        --format $${v%-3link} --report-only || exit 1; \
+	    $(PYTHON) tools/fw_report.py size $(FW)/$$v || exit 1; \
+	    $(PYTHON) tools/fw_report.py bench $(FW)/bench/m4/$$v/bench.elf --qemu $(QEMU_ARM) \
+	        --machine mps2-an386 --steps $(BENCH_STEPS) --label "m4 $$v" || exit 1; \
 	done
 
 # ---- RISC-V: the same application on qemu virt, no C library at all ---------------
 # Every core source compiles; the greedy controller (ctrl, cmac) and the PIL server
 # link (the port's math.h maps the few libm calls to builtins).
 RV_FLAGS := $(RV_ARCH) $(FW_CFLAGS) -isystem $(RV_PORT)/include -fstack-usage -fcallgraph-info=su
-$(FW)/rv/obj/%.o: %.c $(FW)/f32/rlarm_tables_gen.h firmware/firmware.mk | deps-firmware
+$(FW)/rv/obj/%.o: %.c $(FW)/f32/rlarm_tables_gen.h $(FW_HDRS) firmware/firmware.mk | deps-firmware
 	@mkdir -p $(dir $@)
-	$(RV_CC) $(RV_FLAGS) -I$(FW)/f32 -c $< -o $@
+	$(RV_CC) $(RV_FLAGS) $(FW_FIXED) -I$(FW)/f32 -c $< -o $@
 $(FW)/rv/obj/start.o: $(RV_PORT)/start.S | deps-firmware
 	@mkdir -p $(dir $@)
 	$(RV_CC) $(RV_ARCH) -c $< -o $@
 RV_LINK = $(RV_CC) $(RV_ARCH) -nostdlib -T $(RV_PORT)/link.ld -Wl,--gc-sections -Wl,--no-warn-rwx-segments
-RV_APP  := firmware/ctrl/ctrl.c firmware/core/cmac.c $(RV_PORT)/board.c $(FW_APP_SRC)
+RV_APP  := firmware/ctrl/ctrl.c firmware/ctrl/super.c firmware/core/cmac.c $(RV_PORT)/board.c $(FW_APP_SRC)
 $(FW)/rv/rlarm_fw.elf: $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(FW_CORE_SRC) $(RV_APP)) $(RV_PORT)/link.ld
 	$(RV_LINK) -Wl,-Map=$(FW)/rv/rlarm_fw.map $(FW)/rv/obj/start.o $(call obj,$(FW)/rv/obj,$(RV_APP)) -lgcc -o $@
 firmware-riscv: $(FW)/rv/rlarm_fw.elf
@@ -196,26 +209,81 @@ pil: $(BUILD)/rlarm $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf
 	    --firmware $(FW)/rv/rlarm_fw.elf --qemu $(QEMU_RV) $(PIL_ARGS)
 
 # ---- benchmark --------------------------------------------------------------------
-# Instructions per step: qemu runs each image with one guest instruction per
-# translation block and logs every block it executes (-singlestep -d exec,nochain);
-# tools/fw_report.py counts the logged instructions between the bench_begin and
-# bench_end markers around each ctrl_step call (exact, not sampled). On the
-# STM32F405 images it also estimates the part's cycles (168 MHz, 5 flash wait
-# states: an estimate, qemu is not cycle-accurate); on RISC-V it reads minstret.
+# Instructions per greedy step, counted exactly: qemu runs a bench image
+# (tests/fw/bench_main.c: BENCH_STEPS steps of firmware/pil/bench.c at pseudo-random
+# states in the accepted box, then exit) with one guest instruction per translation
+# block and logs every block it executes (-singlestep -d exec,nochain);
+# tools/fw_report.py counts the logged instructions of each ctrl_step call between
+# the bench_begin and bench_end markers. Images: the direct float32 and int16 tables
+# of EXPORT_TABLES, and float32 and int16 tables hashed into 4,096 cells
+# (BENCH_HASHED_TABLES, by default the 10-cycle tables of make check: the count does
+# not depend on the weights), on Cortex-M4F at -O2 (the targets) and -Os, Cortex-M7
+# (qemu mps2-an500) and a soft-float Cortex-M0 (qemu microbit). From the traced
+# instructions of the Cortex-M4F -O2 images (the STM32F405 images' ctrl_step: same
+# code, same flags) fw_report also ESTIMATES the STM32F405's cycles (168 MHz, 5
+# flash wait states; qemu is not cycle-accurate). The RISC-V PIL image reads
+# minstret around each step of its B command. The PIL images' flash, RAM and stack
+# are checked against their budgets.
 BENCH_STEPS ?= 200
+BENCH_HASHED_TABLES ?= $(CK)/hashed/tables.bin
+BENCH_VARIANTS := f32 i16 hf32 hi16
+# m4-super: the Cortex-M4F -O2 step with the sensor supervisor (on by default in
+# the PIL images and in a user's build); the other images count the greedy step
+# alone (-DRLARM_CTRL_SUPER=0), which the targets are for, so that the
+# supervisor's cost shows as the difference.
+BENCH_CPUS     := m4 m4-super m4-Os m7 m0
+FW_EXPORT_hf32 := $(FW_EXPORT_f32)
+FW_EXPORT_hi16 := $(FW_EXPORT_i16)
+$(foreach v,hf32 hi16,$(eval $(call fw_export_rule,$(FW)/$(v),$(BENCH_HASHED_TABLES),$(FW_EXPORT_$(v)))))
+BENCH_ARCH_m4    := $(ARM_ARCH)
+BENCH_ARCH_m4-super := $(ARM_ARCH)
+BENCH_ARCH_m4-Os := $(ARM_ARCH) -Os
+BENCH_ARCH_m7    := -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-sp-d16
+BENCH_ARCH_m0    := -mcpu=cortex-m0 -mthumb -mfloat-abi=soft
+BENCH_QEMU_m4    := mps2-an386
+BENCH_QEMU_m4-super := mps2-an386
+BENCH_QEMU_m4-Os := mps2-an386
+BENCH_QEMU_m7    := mps2-an500
+BENCH_QEMU_m0    := microbit
+BENCH_NAME_f32   := f32 direct
+BENCH_NAME_i16   := i16 direct
+BENCH_NAME_hf32  := f32 hashed 4096
+BENCH_NAME_hi16  := i16 hashed 4096
+# The issue's targets and aims, Cortex-M4F at -O2 (instructions per step).
+BENCH_GOAL_m4_f32  := --target 150 --aim 125
+BENCH_GOAL_m4_i16  := --target 135 --aim 115
+BENCH_GOAL_m4_hf32 := --target 200 --aim 160
+BENCH_SRC := $(FW_CORE_SRC) $(CM_SRC) firmware/pil/bench.c \
+             tests/fw/bench_main.c
+# bench_rule CPU, VARIANT: $(FW)/bench/CPU/VARIANT/bench.elf (the arch flags come
+# after FW_CFLAGS, so that -Os overrides its -O2)
+define bench_rule
+$(FW)/bench/$(1)/$(2)/obj/%.o: %.c $(FW)/$(2)/rlarm_tables_gen.h $(FW_HDRS) firmware/firmware.mk | deps-firmware
+	@mkdir -p $$(dir $$@)
+	$(ARM_CC) $(FW_CFLAGS) $(FW_FIXED) $(BENCH_ARCH_$(1)) $(if $(filter m4-super,$(1)),,-DRLARM_CTRL_SUPER=0) $(BENCH_DEFS_$(2)) \
+	    -DBENCH_STEPS=$(BENCH_STEPS)u -I$(FW)/$(2) \
+	    -I$(CM_PORT) -Ifirmware/pil -c $$< -o $$@
+$(FW)/bench/$(1)/$(2)/bench.elf: $(call obj,$(FW)/bench/$(1)/$(2)/obj,$(BENCH_SRC)) $(BOARD_DIR_mps2)/link.ld
+	$(ARM_CC) $(BENCH_ARCH_$(1)) -nostartfiles -L$(CM_PORT) -T $(BOARD_DIR_mps2)/link.ld -Wl,--gc-sections \
+	    $$(filter %.o,$$^) -lm -lc -lgcc -o $$@
+endef
+$(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(eval $(call bench_rule,$(c),$(v)))))
+# and the three-link ones (bench-fw-3link)
+$(foreach v,$(FW3_VARIANTS),$(eval $(call bench_rule,m4,$(v))))
+BENCH_ELFS := $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(FW)/bench/$(c)/$(v)/bench.elf))
+
 BENCH_EXTRA += bench-fw
-bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf | deps-pil
+bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps-pil
 	@for v in $(FW_VARIANTS); do \
-	    echo "== MPS2 AN386, $$v"; \
-	    $(PYTHON) tools/fw_report.py bench $(FW)/$$v --qemu $(QEMU_ARM) --steps $(BENCH_STEPS) \
-	        --format $$v || exit 1; \
-	    echo "== STM32F405, $$v"; \
-	    $(PYTHON) tools/fw_report.py bench $(FW)/stm32-$$v --qemu $(QEMU_ARM) --machine netduinoplus2 \
-	        --header $(FW)/$$v --steps $(BENCH_STEPS) --format $$v || exit 1; \
-	done; \
-	echo "== RISC-V virt, f32"; \
-	$(PYTHON) tools/fw_report.py bench $(FW)/rv --qemu $(QEMU_RV) --machine virt --header $(FW)/f32 \
-	    --steps $(BENCH_STEPS) --format f32
+	    for d in $$v stm32-$$v; do \
+	        $(PYTHON) tools/fw_report.py budget $(FW)/$$d --format $$v || exit 1; done; done
+	@st=0; $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),\
+	    $(PYTHON) tools/fw_report.py bench $(FW)/bench/$(c)/$(v)/bench.elf --qemu $(QEMU_ARM) \
+	        --machine $(BENCH_QEMU_$(c)) --steps $(BENCH_STEPS) --label "$(c) $(BENCH_NAME_$(v))" \
+	        $(BENCH_GOAL_$(c)_$(v)) $(if $(filter m4,$(c)),--f405 $(FW)/$(v)/rlarm_tables_gen.h) \
+	        || st=1;)) exit $$st
+	$(PYTHON) tools/fw_report.py counter $(FW)/rv/rlarm_fw.elf --qemu $(QEMU_RV) --machine virt \
+	    --steps $(BENCH_STEPS) --label "RISC-V virt f32 direct"
 
 # ---- table-size study -------------------------------------------------------------
 # Case 2 trained into 20736 (direct), 16384, 8192 and 4096 cells; the greedy
@@ -264,7 +332,6 @@ learn-adapt: $(BUILD)/rlarm | deps-firmware deps-pil
 # ---- tests (make check) -------------------------------------------------------------
 # Small, quickly trained tables so that check does not depend on runs/: direct
 # Case 2 and a hashed 4096-cell table (collisions really happen).
-CK        := $(FW)/ck
 CK_CYCLES ?= 10
 $(CK)/direct/tables.bin: $(BUILD)/rlarm
 	@mkdir -p $(dir $@)
@@ -302,7 +369,7 @@ XT_APP   := $(XT_CORE) firmware/ctrl/ctrl.c tests/fw/xtarget_main.c
 $(XT)/xtarget_host: $(XT_CORE) tests/fw/xtarget_host.c tests/fw/xtarget.h firmware/firmware.mk
 	@mkdir -p $(dir $@)
 	$(CC) $(CORE_WARN) $(FPFLAGS) $(OPT) -Iinclude -Itests/fw $(filter %.c,$^) -o $@ -lm
-$(XT)/obj/%.o: %.c tests/fw/xtarget.h firmware/firmware.mk | deps-firmware
+$(XT)/obj/%.o: %.c tests/fw/xtarget.h $(FW_HDRS) firmware/firmware.mk | deps-firmware
 	@mkdir -p $(dir $@)
 	$(ARM_CC) $(ARM_ARCH) $(FW_CFLAGS) -Itests/fw -I$(CM_PORT) -c $< -o $@
 $(XT)/xtarget.elf: $(call obj,$(XT)/obj,$(XT_APP) $(BOARD_SRC_mps2)) $(BOARD_DIR_mps2)/link.ld

@@ -127,16 +127,24 @@ START_TEST(resume_equals_uninterrupted)
     snprintf(da, sizeof da, "%s/a", dir);
     snprintf(db, sizeof db, "%s/b", dir);
     ck_assert_int_eq(train(NULL, NULL, "5", da), 0);
-    ck_assert_int_eq(train(NULL, NULL, "3", db), 0); /* checkpoints at 2 and 3 */
-    /* back to the cycle-2 checkpoint, with cycle 3's row still in the log */
-    ck_assert_int_eq(train("--force", NULL, "2", db), 0);
+    /* another run's checkpoint under this run's log is refused: the log's rows are
+     * not the ones it was written after */
     char ck[128], keep[128], cmd[512];
     snprintf(ck, sizeof ck, "%s/checkpoint.bin", db);
     snprintf(keep, sizeof keep, "%s/keep.bin", dir);
+    ck_assert_int_eq(train(NULL, NULL, "2", db), 0);
     snprintf(cmd, sizeof cmd, "cp '%s' '%s'", ck, keep);
     ck_assert_int_eq(system(cmd), 0);
-    ck_assert_int_eq(train("--force", NULL, "3", db), 0);
+    snprintf(cmd, sizeof cmd, "rm -r '%s'", db);
+    ck_assert_int_eq(system(cmd), 0);
+    ck_assert_int_eq(train("--seed", "9", "3", db), 0);
     snprintf(cmd, sizeof cmd, "cp '%s' '%s'", keep, ck);
+    ck_assert_int_eq(system(cmd), 0);
+    ck_assert_int_eq(train("--resume", NULL, "5", db), EXIT_BADARG);
+    /* a run killed after its cycle-2 checkpoint, with cycle 3's row in the log */
+    ck_assert_int_eq(train("--force", NULL, "2", db), 0);
+    snprintf(cmd, sizeof cmd, "sed -n 4p '%s/log.csv' >> '%s/log.csv' && rm '%s/tables.bin'", da,
+             db, db);
     ck_assert_int_eq(system(cmd), 0);
     ck_assert_int_eq(train("--resume", NULL, "5", db), 0);
 
@@ -188,6 +196,9 @@ START_TEST(tables_round_trip)
     m.prng = t.agent.prng;
     m.dt = 0.02f;
     m.torque_max = 20.0f;
+    m.run.trials = 100;
+    m.run.log_crc = 0xDEADBEEFu;
+    m.run.log_bytes = 12345u;
     char path[128], err[256];
     snprintf(path, sizeof path, "%s/t.bin", dir);
     ck_assert_int_eq(tbl_save(path, &m, wa, err, sizeof err), 0);
@@ -196,6 +207,10 @@ START_TEST(tables_round_trip)
     ck_assert_uint_eq(back.prng.state, t.agent.prng.state);
     ck_assert_uint_eq(back.layout.size, 20736u);
     ck_assert_str_eq(back.preset, "case2");
+    /* the checkpoint's run record */
+    ck_assert_uint_eq(back.run.trials, 100u);
+    ck_assert_uint_eq(back.run.log_crc, 0xDEADBEEFu);
+    ck_assert_uint_eq(back.run.log_bytes, 12345u);
     FILE *f = fopen(path, "r+b");
     ck_assert_ptr_nonnull(f);
     fseek(f, 5000, SEEK_SET);

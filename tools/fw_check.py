@@ -11,7 +11,9 @@
     controller gives numpy's CMAC read of mu (float: equal; int16: within K half
     steps) at random states; and the same header with one array value edited is
     refused by ctrl_init (CTRL_E_CRC), on the host and at boot of the STM32F405
-    image under qemu.
+    image under qemu. The probe built as the firmware is (RLARM_CTRL_FIXED: the
+    header's layout compiled in) prints the same bits, and its ctrl_init refuses
+    descriptors of another layout or format (CTRL_E_BUILD, before the CRC).
  2. layout mismatch: headers made for another layout must NOT compile
     (tests/fw/layout_probe.c with arm-none-eabi-gcc): K = 8 tables against
     the K = 4 firmware, a size edited in the header, a pinned
@@ -19,7 +21,7 @@
  3. the images build: MPS2 AN386 and STM32F405 (float32, int16), the on-line
     learning image, RISC-V (qemu virt).
  4. no hosted symbol, in every image: the core and control objects
-    (firmware/core/*.o, ctrl.o) have no undefined symbol but each other's,
+    (firmware/core/*.o, ctrl.o, super.o) have no undefined symbol but each other's,
     memcpy/memset and libm's expf, fabsf (the reward's, which no image links),
     and no image defines or references __errno, impure_data, malloc, printf and
     friends.
@@ -61,7 +63,8 @@ IMAGES = (("f32", "arm"), ("i16", "arm"), ("stm32-f32", "arm"), ("stm32-i16", "a
           ("learn", "arm"), ("rv", "rv"))
 # The reward (trainer-side: no image links it; the image check proves it) calls libm.
 LIBM_REWARD = {"expf", "fabsf"}
-CORE_OBJS = ("core/agent.o", "core/cmac.o", "core/learner.o", "core/prng.o", "core/reward.o", "ctrl/ctrl.o")
+CORE_OBJS = ("core/agent.o", "core/cmac.o", "core/learner.o", "core/prng.o", "core/reward.o",
+             "ctrl/ctrl.o", "ctrl/super.o")
 FAILS = []
 PIL_SHORT = 20  # starts of the short PIL runs (STM32F405, RISC-V)
 
@@ -87,13 +90,16 @@ def round_trip(tables_path, fmt, tmp):
     r = run([sys.executable, "tools/rlarm_export.py", tables_path, "-o",
              os.path.join(d, "rlarm_tables_gen.h"), "--format", fmt, "--functions", "mu,v"])
     check(r.returncode == 0, "export %s %s" % (tables_path, fmt))
-    exe = os.path.join(d, "probe")
-    r = run(["gcc"] + STRICT + ["-O2", "-I" + d, "tests/fw/export_probe.c",
-                                "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o", exe, "-lm"])
-    check(r.returncode == 0, "probe compiles with the %s header%s" % (
-        fmt, "" if r.returncode == 0 else "\n" + r.stderr[-2000:]))
-    if r.returncode:
-        return
+    exes = {}
+    for build, defs in (("run-time", []), ("fixed", ["-DRLARM_CTRL_FIXED=1"])):
+        exes[build] = os.path.join(d, "probe_" + build)
+        r = run(["gcc"] + STRICT + defs + ["-O2", "-I" + d, "tests/fw/export_probe.c",
+                                           "firmware/ctrl/ctrl.c", "firmware/ctrl/super.c", "firmware/core/cmac.c", "-o",
+                                           exes[build], "-lm"])
+        check(r.returncode == 0, "probe (%s layout) compiles with the %s header%s" % (
+            build, fmt, "" if r.returncode == 0 else "\n" + r.stderr[-2000:]))
+        if r.returncode:
+            return
     # random states inside the accepted box, and a few bad ones
     rng = random.Random(5)
     lo = np.array([0.6854, -100.0, -2.4562, -100.0], np.float32)
@@ -102,8 +108,18 @@ def round_trip(tables_path, fmt, tmp):
                    rng.uniform(-13, 13) if i % 2 else rng.uniform(lo[i], hi[i])
                    for i in range(4)] for _ in range(3000)], np.float32)
     text = "\n".join(" ".join("%08x" % v for v in f2u(x)) for x in X) + "\n"
-    r = run([exe], input=text)
+    r = run([exes["run-time"]], input=text)
     check(r.returncode == 0, "probe runs")
+    rf = run([exes["fixed"]], input=text)
+    fixed = rf.stdout.splitlines()
+    # the fixed build refuses descriptors of another layout or format (CTRL_E_BUILD: the
+    # layout check comes before the CRC's, which the resized copies would fail), and otherwise
+    # prints what the run-time build prints, bit for bit
+    refused = [l for l in fixed if l.startswith("refused")]
+    check(rf.returncode == 0 and refused == ["refused" + (" %d" % CTRL_E_BUILD) * 5] and
+          [l for l in fixed if not l.startswith("refused")] == r.stdout.splitlines(),
+          "%s %s: the fixed-layout build refuses 5 other layouts/formats (CTRL_E_BUILD) and equals "
+          "the run-time build at %d states (%s)" % (tables_path, fmt, len(X), refused))
     lines = r.stdout.splitlines()
     head = lines[0].split()
     check(int(head[1]) == t.size and int(head[2]) == t.hashed and
@@ -122,13 +138,18 @@ def round_trip(tables_path, fmt, tmp):
           int(head[8], 16) == int(f2u(t.dt)),
           "%s %s: arrays CRC-32 %s = zlib's %08x, dt %s us = the file's %g s" % (
               tables_path, fmt, head[6], crc & 0xFFFFFFFF, head[7], t.dt))
-    # one value edited in the header: ctrl_init refuses it
+    # one value edited in the header: ctrl_init refuses it, in both builds (the layout
+    # is the compiled-in one: the CRC check finds it)
     bad = corrupt_header(os.path.join(d, "rlarm_tables_gen.h"), os.path.join(d, "bad"))
-    r = run(["gcc"] + STRICT + ["-O2", "-I" + bad, "tests/fw/export_probe.c",
-                                "firmware/ctrl/ctrl.c", "firmware/core/cmac.c", "-o", exe + "_bad", "-lm"])
-    rb = run([exe + "_bad"], input="") if r.returncode == 0 else r
-    check(r.returncode == 0 and rb.returncode == 1 and "init failed %d" % CTRL_E_CRC in rb.stdout,
-          "%s %s: a header with one mu2 value edited is refused (CTRL_E_CRC)" % (tables_path, fmt))
+    for build, defs in (("run-time", []), ("fixed", ["-DRLARM_CTRL_FIXED=1"])):
+        exe = exes[build] + "_bad"
+        r = run(["gcc"] + STRICT + defs + ["-O2", "-I" + bad, "tests/fw/export_probe.c",
+                                           "firmware/ctrl/ctrl.c", "firmware/ctrl/super.c", "firmware/core/cmac.c", "-o", exe,
+                                           "-lm"])
+        rb = run([exe], input="") if r.returncode == 0 else r
+        check(r.returncode == 0 and rb.returncode == 1 and "init failed %d" % CTRL_E_CRC in rb.stdout,
+              "%s %s: a header with one mu2 value edited is refused (CTRL_E_CRC, %s build)"
+              % (tables_path, fmt, build))
     tabs = {}
     taus = []
     for line in lines[1:]:
@@ -175,6 +196,7 @@ def round_trip(tables_path, fmt, tmp):
 
 
 CTRL_E_CRC = -6
+CTRL_E_BUILD = -7
 
 
 def corrupt_header(path, out_dir):

@@ -2,14 +2,20 @@
  * tables.h - the trained-tables file and the training checkpoint: one binary
  * format, all fields little-endian, floats IEEE 754 binary32.
  *
- *   the header   TBL_HEADER_FIELDS below, in that order, nothing between them
- *                (TBL_HEADER_BYTES = 188 bytes for J = 2)
- *   the weights  4*size*F bytes, f32, cell-major: w[cell * F + f]
- *   the CRC      u32, CRC-32 (IEEE 802.3, zlib's crc32) of every byte before it
+ *   the header      TBL_HEADER_FIELDS below, in that order, nothing between them
+ *                   (TBL_HEADER_BYTES = 188 bytes for J = 2)
+ *   the weights     4*size*F bytes, f32, cell-major: w[cell * F + f]
+ *   the run record  checkpoints only: TBL_RUN_FIELDS below (TBL_RUN_BYTES = 16), what
+ *                   ties the checkpoint to its run folder
+ *   the CRC         u32, CRC-32 (IEEE 802.3, zlib's crc32) of every byte before it
  *
- * The field list is the one description of the header: the writer, the reader,
- * the size and `rlarm tables-format` (the JSON that tools/rlarm_tables.py reads,
- * kept as tools/tables_format.json and checked by make check) derive from it.
+ * The field lists are the one description of the file: the writer, the reader,
+ * the sizes and `rlarm tables-format` (the JSON that tools/rlarm_tables.py reads,
+ * kept as tools/tables_format.json and checked by make check) derive from them.
+ *
+ * The loader also checks every weight against the bounds the file records: each
+ * mu weight within [-mu_max/K, mu_max/K], each sigma weight within
+ * [sigma_min/K, sigma_max/K] (the learner's clipping, rlarm_learner.h).
  */
 #ifndef RLARM_TABLES_H
 #define RLARM_TABLES_H
@@ -25,6 +31,7 @@
 #define TBL_VERSION 1u
 #define TBL_KIND_TABLES 0u
 #define TBL_KIND_CHECKPOINT 1u
+#define TBL_MAX_TRIALS 1000000u /* trials per cycle a run record may hold */
 
 /* The header, X(name, type, count, what) per field in file order; type U32, U64
  * or F32 (count numbers) or CHR (count bytes). N = RLARM_INPUTS = 2J inputs
@@ -82,6 +89,23 @@ typedef struct {
 #define TBL_FIELD_BYTES_(name, type, count, what) +(count) * TBL_BYTES_##type
 #define TBL_HEADER_BYTES (0 TBL_HEADER_FIELDS(TBL_FIELD_BYTES_))
 
+/* A checkpoint's run record, after the weights, X(...) as above; every field is one
+ * number (count 1). */
+#define TBL_RUN_FIELDS(X)                                                                   \
+    X(trials, U32, 1, "trials per cycle")                                                   \
+    X(log_crc, U32, 1, "CRC-32 of the first log_bytes bytes of DIR/log.csv")                \
+    X(log_bytes, U64, 1, "the log's header and its first `cycles` rows, bytes")
+
+/* The run record (all zero in a tables file). */
+#define TBL_RUN_DECLARE_(name, type, count, what) TBL_CTYPE_##type name;
+typedef struct {
+    TBL_RUN_FIELDS(TBL_RUN_DECLARE_)
+} tbl_run_t;
+#undef TBL_RUN_DECLARE_
+
+/* Bytes of the run record. */
+#define TBL_RUN_BYTES (0 TBL_RUN_FIELDS(TBL_FIELD_BYTES_))
+
 /* One field of the header, for describing the format (`rlarm tables-format`). */
 typedef struct {
     const char *name;  /* as in TBL_HEADER_FIELDS */
@@ -94,6 +118,9 @@ typedef struct {
 /* The header's fields in file order. */
 extern const tbl_field_t tbl_fields[];
 extern const unsigned tbl_n_fields;
+/* The run record's fields in file order. */
+extern const tbl_field_t tbl_run_fields[];
+extern const unsigned tbl_n_run_fields;
 
 /* Everything a tables file or checkpoint holds but the weights. */
 typedef struct {
@@ -108,6 +135,7 @@ typedef struct {
     uint64_t seed;                 /* training seed */
     uint32_t cycles;               /* cycles trained */
     prng_t prng;                   /* generator after the last cycle */
+    tbl_run_t run;                 /* checkpoint only: the run it belongs to */
 } tbl_meta_t;
 
 /* Status of the functions below: 0, or the first thing found wrong. */
