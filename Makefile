@@ -105,7 +105,8 @@ $(BUILD)/run_tests: $(TEST_O) $(TRAINER_O) $(CORE_O)
 # ---- the three-link trainer: the same sources with RLARM_JOINTS=3 ---------------
 # build/rlarm3 trains, evaluates and exports the three-link arm (preset case2-3link);
 # its hashed tables need a larger capacity than the 2-joint build's.
-J3_DEFS   := -DRLARM_JOINTS=3 -DRLARM_CMAC_CAPACITY=262144u
+# The sensor supervisor's limits (rlarm_super.h) are the two-link arm's: off for three.
+J3_DEFS   := -DRLARM_JOINTS=3 -DRLARM_CMAC_CAPACITY=262144u -DRLARM_CTRL_SUPER=0
 J3_SRC    := $(CORE_SRC) $(CTRL_SRC) $(filter-out $(SIM_2_SRC),$(wildcard trainer/sim/*.c)) \
              $(SIM_N_SRC) $(LEARN_SRC) $(IO_SRC) $(APP_SRC)
 J3_O      := $(call obj,$(BUILD)/host3,$(J3_SRC))

@@ -138,8 +138,10 @@ firmware-learn: $(FW)/learn/rlarm_fw.elf
 #   make bench-fw-3link  instructions/step, flash, RAM and stack of both
 EXPORT_TABLES3 ?= runs/case2-3link-s1/tables.bin
 FW3_VARIANTS   := f32-3link i16-3link
-# The fixed-layout fast path is written for two joints: three use the run-time layout.
-FW3_DEFS       := -DRLARM_JOINTS=3 -DRLARM_CMAC_CAPACITY=262144u -URLARM_CTRL_FIXED
+# The fixed-layout fast path is written for two joints: three use the run-time layout;
+# the sensor supervisor's limits are the two-link arm's: off, as in build/rlarm3.
+FW3_DEFS       := -DRLARM_JOINTS=3 -DRLARM_CMAC_CAPACITY=262144u -URLARM_CTRL_FIXED \
+                  -DRLARM_CTRL_SUPER=0
 FW_EXPORT_f32-3link := --format f32 --functions mu
 FW_EXPORT_i16-3link := --format i16 --functions mu
 $(foreach v,$(FW3_VARIANTS),$(eval $(call fw_export_rule,$(FW)/$(v),$(EXPORT_TABLES3),$(FW_EXPORT_$(v)))))
