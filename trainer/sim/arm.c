@@ -319,17 +319,6 @@ static void motion_bounds(const arm_state_t *a, const arm_state_t *b, double *b_
     *b_link2 = *b_link1 + ARM_L2 * fabs(dphi);
 }
 
-/* Checks from prev (excluded) to cur (included) so that no link point moves more
- * than check_step between two of them. */
-static int n_checks(const scenario_t *s, double bound)
-{
-    if (bound <= s->check_step)
-        return 1;
-    if (!(bound < 1e5 * s->check_step))
-        return 1; /* NaN or a blown-up state: the limit check at cur catches it */
-    return (int)ceil(bound / s->check_step);
-}
-
 /* 1 when no configuration after prev (trig tp) up to cur can hold an event, so the
  * interpolated checks and the one at cur would all pass and can be skipped: a point
  * that moves at most b can only enter an obstacle if it starts inside the obstacle
@@ -366,7 +355,7 @@ static int check_substep(const scenario_t *s, const arm_state_t *prev, const arm
 {
     double b1, b2;
     motion_bounds(prev, cur, &b1, &b2);
-    int n = n_checks(s, b2);
+    int n = geom_checks(s, b2);
     /* a clear sweep also clears cur: no check is left */
     if (n > 1 && sweep_clear(s, cur, tp, b1, b2))
         return 0;

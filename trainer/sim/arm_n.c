@@ -158,17 +158,6 @@ static void motion_bounds(const nlink_dyn_t *d, const arm_state_t *a, const arm_
     }
 }
 
-/* Checks from prev (excluded) to cur (included) so that no link point moves more
- * than check_step between two of them. */
-static int n_checks(const scenario_t *s, double bound)
-{
-    if (bound <= s->check_step)
-        return 1;
-    if (!(bound < 1e5 * s->check_step))
-        return 1; /* NaN or a blown-up state: the limit check at cur catches it */
-    return (int)ceil(bound / s->check_step);
-}
-
 /* 1 when no configuration after prev (trig tp) up to cur can hold an event (see
  * arm.c's sweep_clear): each link k starts outside every obstacle grown by its
  * bound b[k], the tip farther than tol + b[J-1] from D, and cur inside the limits. */
@@ -200,7 +189,7 @@ static int check_substep(const scenario_t *s, const nlink_dyn_t *d, const arm_st
 {
     double b[J];
     motion_bounds(d, prev, cur, b);
-    int n = n_checks(s, b[J - 1]);
+    int n = geom_checks(s, b[J - 1]);
     if (n > 1 && sweep_clear(s, d, cur, tp, b))
         n = 1;
     arm_state_t last = *prev, x;

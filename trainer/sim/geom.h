@@ -12,6 +12,18 @@
 #include <math.h>
 #include "sim/scenario.h"
 
+/* Checks from prev (excluded) to cur (included) of a motion whose points move at
+ * most bound, so that no link point moves more than check_step between two of them
+ * (both arms). */
+static inline int geom_checks(const scenario_t *s, double bound)
+{
+    if (bound <= s->check_step)
+        return 1;
+    if (!(bound < 1e5 * s->check_step))
+        return 1; /* NaN or a blown-up state: the limit check at cur catches it */
+    return (int)ceil(bound / s->check_step);
+}
+
 /* A link as the segment from a along d (to a + d), with |d| and its bounding box. */
 typedef struct {
     double a[2], d[2], ad[2], lo[2], hi[2];
