@@ -114,7 +114,7 @@ FUZZ_MAXLEN_scenario := 2048
 $(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_LIB_SRC) Makefile $(ROBUST_MK) | deps-fuzz
 	@mkdir -p $(dir $@)
 	clang -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all $(FPFLAGS) \
-	    $(INC) -D_POSIX_C_SOURCE=200809L $< $(FUZZ_LIB_SRC) -o $@ -lm
+	    $(INC) -DRLARM_CTRL_LEARN=1 -D_POSIX_C_SOURCE=200809L $< $(FUZZ_LIB_SRC) -o $@ -lm
 
 # The regression replay: the same entry points, main() from replay.c, $(CC) and the
 # sanitized objects of check-asan.
