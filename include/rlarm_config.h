@@ -8,6 +8,8 @@
 #ifndef RLARM_CONFIG_H
 #define RLARM_CONFIG_H
 
+#include <stdint.h>
+
 /* Joints of the arm; the state has an angle (rad) and a rate (rad/s) per joint. */
 #ifndef RLARM_JOINTS
 #define RLARM_JOINTS 2
@@ -67,6 +69,27 @@
 #else
 #define RLARM_ALWAYS_INLINE inline
 #endif
+
+/* The bits of an IEEE single, and back (type punning through a union is defined
+ * in C99): the control step's integer compares, the supervisor, the PIL link. */
+static inline uint32_t rlarm_f2u(float v)
+{
+    union {
+        float f;
+        uint32_t u;
+    } c;
+    c.f = v;
+    return c.u;
+}
+static inline float rlarm_u2f(uint32_t v)
+{
+    union {
+        float f;
+        uint32_t u;
+    } c;
+    c.u = v;
+    return c.f;
+}
 
 /* C99 static assertion (negative array size on failure), as nanopb's pb.h. */
 #define RLARM_STATIC_ASSERT(cond, name) typedef char rlarm_static_assert_##name[(cond) ? 1 : -1]

@@ -49,25 +49,7 @@ static const ctrl_fast_t ctrl_fixed = {
 };
 #endif
 
-static uint32_t f2u(float v)
-{
-    union {
-        float f;
-        uint32_t u;
-    } c;
-    c.f = v;
-    return c.u;
-}
 
-static float u2f(uint32_t v)
-{
-    union {
-        float f;
-        uint32_t u;
-    } c;
-    c.u = v;
-    return c.f;
-}
 
 /* Finite float test without libm: NaN fails every comparison, infinities fail the
  * bound. */
@@ -171,7 +153,7 @@ static int fast_is_fixed(const ctrl_fast_t *P)
     uint32_t diff = (P->kcells ^ F->kcells) | (P->mask ^ F->mask) | (P->hashed ^ F->hashed) |
                     (P->format ^ F->format);
     for (int i = 0; i < RLARM_INPUTS; i++)
-        diff |= (f2u(P->lo[i]) ^ f2u(F->lo[i])) | (f2u(P->scale[i]) ^ f2u(F->scale[i]));
+        diff |= (rlarm_f2u(P->lo[i]) ^ rlarm_f2u(F->lo[i])) | (rlarm_f2u(P->scale[i]) ^ rlarm_f2u(F->scale[i]));
     for (int p = 0; p < RLARM_INPUTS / 2; p++)
         diff |= (P->top2[p] ^ F->top2[p]) | (P->stride2[p] ^ F->stride2[p]);
     return diff == 0;
@@ -214,7 +196,7 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         c->in_lo[2 * j + 1] = -lim->rate_max;
         c->in_hi[2 * j + 1] = lim->rate_max;
     }
-    c->tmax2 = f2u(lim->torque_max) << 1;
+    c->tmax2 = rlarm_f2u(lim->torque_max) << 1;
     for (int i = 0; i < RLARM_INPUTS; i++) {
         /* (x - lo) * scale is monotonic in x: its ends bound every accepted input's,
          * and the lanes hold fine cells of magnitude below 2^15. */
@@ -223,7 +205,7 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         if (!(u0 > -32768.0f && u1 < 32768.0f))
             return CTRL_E_LIMITS;
         c->in_mid[i] = 0.5f * (c->in_lo[i] + c->in_hi[i]);
-        c->in_half2[i] = f2u(0.5f * (c->in_hi[i] - c->in_lo[i])) << 1;
+        c->in_half2[i] = rlarm_f2u(0.5f * (c->in_hi[i] - c->in_lo[i])) << 1;
     }
 #if RLARM_CTRL_LEARN
     c->learning = 0u;
@@ -266,7 +248,7 @@ static inline uint32_t check_input(const ctrl_instance_t *c, const float x[RLARM
     int ok = 1;
     RLARM_UNROLL
     for (int i = 0; i < RLARM_INPUTS; i++)
-        ok = ok && (f2u(x[i] - c->in_mid[i]) << 1) <= c->in_half2[i];
+        ok = ok && (rlarm_f2u(x[i] - c->in_mid[i]) << 1) <= c->in_half2[i];
     return ok ? 0u : input_fault(x);
 }
 
@@ -386,7 +368,7 @@ static uint32_t out_of_range(ctrl_instance_t *c, const uint32_t b[RLARM_JOINTS],
     if (bad)
         return fault(c, CTRL_FAULT_TABLE, tau);
     for (int j = 0; j < RLARM_JOINTS; j++)
-        tau[j] = saturate(u2f(b[j]), c->lim.torque_max);
+        tau[j] = saturate(rlarm_u2f(b[j]), c->lim.torque_max);
     if (RLARM_CTRL_SUPER && c->super_on)
         super_output(&c->super, tau); /* the supervisor's record of the output */
     c->last_fault = 0;
@@ -436,13 +418,13 @@ static RLARM_ALWAYS_INLINE uint32_t step_path(ctrl_instance_t *c, const ctrl_fas
             for (int k = 1; k < RLARM_CMAC_K; k++)
                 acc += *(const float *)(const void *)(w + off[k]);
         }
-        b[j] = f2u(acc);
+        b[j] = rlarm_f2u(acc);
     }
     if (sat_or_bad(c, b))
         return out_of_range(c, b, tau);
     RLARM_UNROLL
     for (int j = 0; j < RLARM_JOINTS; j++)
-        tau[j] = u2f(b[j]);
+        tau[j] = rlarm_u2f(b[j]);
     if (RLARM_CTRL_SUPER && c->super_on)
         super_output(&c->super, tau); /* the supervisor's record of the output */
     c->last_fault = 0;

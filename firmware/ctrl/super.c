@@ -11,22 +11,11 @@
 #define SUPER_UNROLL
 #endif
 
-/* Bits of a float, to compare readings exactly and magnitudes as integers. */
-static inline uint32_t bits(float v)
-{
-    union {
-        float f;
-        uint32_t u;
-    } b;
-    b.f = v;
-    return b.u;
-}
-
 /* |v| > lim for lim >= 0, as one integer compare on the bits (the order of
  * non-negative floats); a NaN v counts as beyond. Branch-free. */
 static inline uint32_t beyond(float v, float lim)
 {
-    return (uint32_t)((bits(v) & 0x7FFFFFFFu) > bits(lim));
+    return (uint32_t)((rlarm_f2u(v) & 0x7FFFFFFFu) > rlarm_f2u(lim));
 }
 
 void super_reset(super_t *s)
@@ -53,7 +42,7 @@ uint32_t super_check(super_t *s, const float x[RLARM_INPUTS], uint32_t input_fla
         path |= beyond(d - 0.5f * SUPER_DT * (w + w0), SUPER_POS_TOL);
         jump |= beyond(d, SUPER_RATE_LIMIT * SUPER_DT);
         accel |= beyond(w - w0, SUPER_ACCEL_LIMIT * SUPER_DT);
-        same &= (uint32_t)(bits(th) == bits(th0)) & (uint32_t)(bits(w) == bits(w0));
+        same &= (uint32_t)(rlarm_f2u(th) == rlarm_f2u(th0)) & (uint32_t)(rlarm_f2u(w) == rlarm_f2u(w0));
     }
     uint32_t found;
     if (input_flags) {

@@ -49,25 +49,7 @@ static void put_hex(uint32_t v)
         board_putc(digits[(v >> s) & 0xFu]);
 }
 
-static uint32_t f2u(float f)
-{
-    union {
-        float f;
-        uint32_t u;
-    } c;
-    c.f = f;
-    return c.u;
-}
 
-static float u2f(uint32_t u)
-{
-    union {
-        float f;
-        uint32_t u;
-    } c;
-    c.u = u;
-    return c.f;
-}
 
 /* Read one line (at most cap-1 bytes kept) into buf. */
 static void get_line(char *buf, int cap)
@@ -114,7 +96,7 @@ static void reply_tau(const float tau[RLARM_JOINTS], uint32_t flags)
     board_putc('T');
     for (int j = 0; j < RLARM_JOINTS; j++) {
         board_putc(' ');
-        put_hex(f2u(tau[j]));
+        put_hex(rlarm_f2u(tau[j]));
     }
     board_putc(' ');
     put_hex(flags);
@@ -167,15 +149,15 @@ int main(void)
         float x[RLARM_INPUTS], tau[RLARM_JOINTS];
         if (line[0] == 'S' && n == RLARM_INPUTS) {
             for (int i = 0; i < RLARM_INPUTS; i++)
-                x[i] = u2f(v[i]);
+                x[i] = rlarm_u2f(v[i]);
             const uint32_t flags = board_step(&ctrl, x, tau);
             reply_tau(tau, flags);
 #if RLARM_CTRL_LEARN
         } else if (line[0] == 'L' && n == RLARM_INPUTS + 2) {
             for (int i = 0; i < RLARM_INPUTS; i++)
-                x[i] = u2f(v[i]);
+                x[i] = rlarm_u2f(v[i]);
             const uint32_t flags =
-                ctrl_learn_step(&ctrl, x, u2f(v[RLARM_INPUTS]), (int)(v[RLARM_INPUTS + 1] & 3u), tau);
+                ctrl_learn_step(&ctrl, x, rlarm_u2f(v[RLARM_INPUTS]), (int)(v[RLARM_INPUTS + 1] & 3u), tau);
             reply_tau(tau, flags);
         } else if (line[0] == 'W' && n == 0) {
             put_str("W ");
