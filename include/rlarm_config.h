@@ -15,8 +15,17 @@
 #define RLARM_JOINTS 2
 #endif
 
-/* CMAC inputs: theta_1, thetadot_1, ..., theta_J, thetadot_J (the paper's x). */
-#define RLARM_INPUTS (2 * RLARM_JOINTS)
+/* Goal inputs after the joint state: 0 (one learned destination, the paper) or 2
+ * (the destination is an input: rlarm_goal.h, a goal-conditioned build). */
+#ifndef RLARM_GOAL_INPUTS
+#define RLARM_GOAL_INPUTS 0
+#endif
+
+/* The joint state: theta_1, thetadot_1, ..., theta_J, thetadot_J (the paper's x). */
+#define RLARM_STATE (2 * RLARM_JOINTS)
+
+/* CMAC inputs: the joint state, then the RLARM_GOAL_INPUTS goal inputs. */
+#define RLARM_INPUTS (RLARM_STATE + RLARM_GOAL_INPUTS)
 
 /* Functions a CMAC cell holds, in this order: V, mu_1..mu_J, sigma_1..sigma_J. */
 #define RLARM_FUNCS (1 + 2 * RLARM_JOINTS)
@@ -42,6 +51,9 @@
 
 #if RLARM_JOINTS < 1 || RLARM_JOINTS > 8
 #error "RLARM_JOINTS must be 1..8"
+#endif
+#if RLARM_GOAL_INPUTS != 0 && RLARM_GOAL_INPUTS != 2
+#error "RLARM_GOAL_INPUTS must be 0 or 2"
 #endif
 #if RLARM_CMAC_K < 1 || RLARM_CMAC_K > 64
 #error "RLARM_CMAC_K must be 1..64"
