@@ -2,7 +2,8 @@
 # fault_walk.sh RLARM_FI WORK [CYCLES] - fault injection over every I/O call (issue 10).
 #
 # RLARM_FI is the trainer built with -DRLARM_FAULT_INJECT=1 (trainer/io/fio.h): the
-# environment variable RLARM_FI=N makes its Nth write, fsync, rename or close fail
+# environment variable RLARM_FI=N makes its Nth open, mkdir, unlink, write, fsync,
+# rename or close fail
 # (N+: that one and every later one). Three jobs are walked, each over every N from 1
 # to the number of I/O calls it makes, once and for ever:
 #   train   a fresh `train --force` over a folder holding a finished run

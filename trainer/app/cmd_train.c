@@ -151,7 +151,7 @@ static int make_dirs(const char *path)
         const char c = *p;
         if (c == '/' || c == '\0') {
             *p = '\0';
-            if (mkdir(buf, 0755) != 0 && errno != EEXIST)
+            if (fio_mkdir(buf) != 0 && errno != EEXIST)
                 return -1;
             *p = c;
         }
@@ -218,7 +218,7 @@ static int remove_old_run(const run_t *r)
     glob_t g;
     for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
         snprintf(path, sizeof path, "%s/%s", r->dir, names[i]);
-        if (unlink(path) != 0 && errno != ENOENT)
+        if (fio_unlink(path) != 0 && errno != ENOENT)
             return cli_error(CMD, "%s: cannot remove the old run's file: %s", path,
                              strerror(errno));
     }

@@ -19,7 +19,7 @@
 
 /* ---- fault injection -------------------------------------------------------- */
 
-enum { OP_WRITE, OP_FSYNC, OP_RENAME, OP_CLOSE, OP_ANY };
+enum { OP_WRITE, OP_FSYNC, OP_RENAME, OP_CLOSE, OP_OPEN, OP_MKDIR, OP_UNLINK, OP_ANY };
 
 #if RLARM_FAULT_INJECT
 static struct {
@@ -48,7 +48,8 @@ static void fi_report(void)
 
 static void fi_setup(void)
 {
-    static const char *const names[] = {"write:", "fsync:", "rename:", "close:"};
+    static const char *const names[] = {"write:", "fsync:", "rename:", "close:",
+                                        "open:", "mkdir:", "unlink:"};
     fi.ready = 1;
     fi.op = OP_ANY;
     atexit(fi_report);
@@ -133,6 +134,21 @@ int fio_rename(const char *from, const char *to)
     return fi_fail(OP_RENAME) ? -1 : rename(from, to);
 }
 
+int fio_open_fd(const char *path, int flags, unsigned mode)
+{
+    return fi_fail(OP_OPEN) ? -1 : open(path, flags, (mode_t)mode);
+}
+
+int fio_mkdir(const char *path)
+{
+    return fi_fail(OP_MKDIR) ? -1 : mkdir(path, 0755);
+}
+
+int fio_unlink(const char *path)
+{
+    return fi_fail(OP_UNLINK) ? -1 : unlink(path);
+}
+
 int fio_sync_dir(const char *path)
 {
     char dir[IO_PATH_MAX];
@@ -143,7 +159,7 @@ int fio_sync_dir(const char *path)
         snprintf(dir, sizeof dir, "/");
     else
         snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
-    const int fd = open(dir, O_RDONLY);
+    const int fd = fio_open_fd(dir, O_RDONLY, 0);
     if (fd < 0)
         return -1;
     int rc = fio_fsync(fd);
@@ -189,9 +205,9 @@ int fio_open(fio_file_t *f, const char *path, int mode, char *err, size_t errlen
     if (mode == FIO_ATOMIC) {
         snprintf(f->tmp, sizeof f->tmp, "%s.tmp.%ld", path, (long)getpid());
         name = f->tmp;
-        f->fd = open(name, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        f->fd = fio_open_fd(name, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     } else {
-        f->fd = open(name, O_WRONLY | O_APPEND);
+        f->fd = fio_open_fd(name, O_WRONLY | O_APPEND, 0);
     }
     if (f->fd < 0) {
         f->tmp[0] = '\0';
@@ -295,7 +311,7 @@ int fio_lock_dir(const char *dir, char *err, size_t errlen)
 {
     char path[IO_PATH_MAX];
     snprintf(path, sizeof path, "%s/rlarm.lock", dir);
-    const int fd = open(path, O_RDWR | O_CREAT, 0644);
+    const int fd = fio_open_fd(path, O_RDWR | O_CREAT, 0644);
     if (fd < 0) {
         snprintf(err, errlen, "%s: cannot open the run folder's lock: %s", path, strerror(errno));
         return -1;
@@ -330,7 +346,7 @@ FILE *fio_open_read(const char *path, const char *mode, char *err, size_t errlen
 {
     /* O_NONBLOCK: opening a FIFO without a writer returns at once instead of waiting;
      * fstat then refuses it before any read. */
-    const int fd = open(path, O_RDONLY | O_NONBLOCK);
+    const int fd = fio_open_fd(path, O_RDONLY | O_NONBLOCK, 0);
     struct stat sb;
     if (fd < 0) {
         snprintf(err, errlen, "%s: cannot open: %s", path, strerror(errno));

@@ -9,7 +9,8 @@
  *
  * Fault injection (SQLite's way): built with -DRLARM_FAULT_INJECT=1 (build/rlarm-fi,
  * `make check-faults`), the environment variable RLARM_FI = [OP:]N[+] makes the Nth
- * I/O call of kind OP (write, fsync, rename, close; any kind when OP is left out) fail,
+ * I/O call of kind OP (write, fsync, rename, close, open, mkdir, unlink; any kind when
+ * OP is left out) fail,
  * once, or with "+" that one and every later one; writes fail with ENOSPC, the others
  * with EIO. RLARM_FI_REPORT = FILE gets "calls C fired F" at exit. That build counts
  * fsyncs but does not wait for the disk (it tests reactions, not durability). The
@@ -24,11 +25,16 @@
 
 #include "io/path.h"
 
-/* The checked system calls: 0, or -1 with errno set (write_all: every byte or -1). */
+/* The checked system calls: 0 (open: the descriptor), or -1 with errno set
+ * (write_all: every byte or -1). Unchecked clean-up calls (removing a stale
+ * temporary file) call unlink itself: a failure there changes nothing. */
 int fio_write_all(int fd, const void *p, size_t n);
 int fio_fsync(int fd);
 int fio_close(int fd);
 int fio_rename(const char *from, const char *to);
+int fio_open_fd(const char *path, int flags, unsigned mode); /* open(2) */
+int fio_mkdir(const char *path);                             /* mode 0755 */
+int fio_unlink(const char *path);
 /* fsync the folder holding path (a rename in it survives a power cut); a file
  * system that cannot sync folders (EINVAL) is not an error. */
 int fio_sync_dir(const char *path);
