@@ -123,14 +123,35 @@ $(BUILD)/host3/trainer/%.o: trainer/%.c Makefile | deps-build
 $(BUILD)/rlarm3: $(J3_MAIN_O) $(J3_O)
 	$(CC) $(CFLAGS) $^ -o $@ -lm
 
+# ---- the goal-conditioned trainer: the destination as two more CMAC inputs -------
+# build/rlarm-goal (preset goal, Section 9.2) is the two-link arm with
+# RLARM_GOAL_INPUTS = 2: the CMAC input is the joint state and the destination
+# (rlarm_goal.h); its 6-D tiles are hashed into 2^18 cells by default. The sensor
+# supervisor (rlarm_super.h) checks joint states only: off, as in build/rlarm3.
+GOAL_DEFS   := -DRLARM_GOAL_INPUTS=2 -DRLARM_CMAC_CAPACITY=262144u -DRLARM_CTRL_SUPER=0
+GOAL_SRC    := $(CORE_SRC) $(CTRL_SRC) $(SIM_SRC) $(LEARN_SRC) $(IO_SRC) $(APP_SRC)
+GOAL_O      := $(call obj,$(BUILD)/hostg,$(GOAL_SRC))
+GOAL_MAIN_O := $(call obj,$(BUILD)/hostg,trainer/app/main.c)
+
+$(BUILD)/hostg/firmware/%.o: firmware/%.c Makefile | deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(CORE_WARN) $(HOST_CFLAGS) $(GOAL_DEFS) $(FW_INC) -c $< -o $@
+
+$(BUILD)/hostg/trainer/%.o: trainer/%.c Makefile | deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(call trainer_warn,$<) $(HOST_CFLAGS) $(GOAL_DEFS) $(INC) -c $< -o $@
+
+$(BUILD)/rlarm-goal: $(GOAL_MAIN_O) $(GOAL_O)
+	$(CC) $(CFLAGS) $^ -o $@ -lm
+
 # ---- train: the quick start's main job --------------------------------------
 # Replaces the run in $(OUT); runs/last points at the latest one. SCENARIO=FILE trains
 # (and evaluates) another scenario, e.g. tools/scenarios/soft-arrival.txt.
 TRAIN_FLAGS ?=
 SCENARIO ?=
 SCN_FLAG = $(if $(SCENARIO),--scenario $(SCENARIO))
-# Presets named *-3link train with build/rlarm3.
-RLARM_BIN = $(BUILD)/$(if $(filter %-3link,$(CASE)),rlarm3,rlarm)
+# Presets named *-3link train with build/rlarm3, the preset goal with build/rlarm-goal.
+RLARM_BIN = $(BUILD)/$(if $(filter %-3link,$(CASE)),rlarm3,$(if $(filter goal,$(CASE)),rlarm-goal,rlarm))
 train: $(RLARM_BIN)
 	./$(RLARM_BIN) train --preset $(CASE) --seed $(SEED) --out $(OUT) --force $(SCN_FLAG) $(TRAIN_FLAGS)
 	@mkdir -p runs && ln -sfn $(abspath $(OUT)) runs/last

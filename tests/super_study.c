@@ -112,9 +112,10 @@ static void residuals(study_t *s, const float x[RLARM_INPUTS])
     }
 }
 
-static int policy(void *ctx, const arm_state_t *st, double tau[2], double *v)
+static int policy(void *ctx, const arm_state_t *st, const double dest[2], double tau[2], double *v)
 {
     study_t *s = ctx;
+    (void)dest;
     float t[RLARM_INPUTS], x[RLARM_INPUTS], out[RLARM_JOINTS];
     trainer_input(st, t);
     corrupt(s, t, x);

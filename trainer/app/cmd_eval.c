@@ -73,7 +73,18 @@ typedef struct {
     const char *tables, *out, *trace, *scenario; /* --tables, --out, --trace, --scenario */
     long n_random, seed;                         /* --random, --seed */
     int summary;                                 /* --summary */
+    double dest[2];                              /* --dest */
+    long jump;                                   /* --jump (goal build) */
+    int dest_given;                              /* 1 when --dest was given */
 } eval_opts_t;
+
+#if RLARM_GOAL_INPUTS > 0
+#define EVAL_ABOUT                                                                          \
+    "\nbuild/rlarm-goal: the goal set of (start, D) pairs, 1000 random pairs (drawn as\n"  \
+    "in training, seed 3) and a grid of destinations, each labelled by the map of its D."
+#else
+#define EVAL_ABOUT ""
+#endif
 
 #define O(f) offsetof(eval_opts_t, f)
 static const cli_opt_t eval_opts[] = {
@@ -91,13 +102,20 @@ static const cli_opt_t eval_opts[] = {
      "the scenario the tables were trained for (default: the built-in one)"},
     {"--summary", CLI_FLAG, NULL, O(summary), 0, 0, 0, NULL, "--out", 0,
      "add the training figures of DIR/log.csv beside the paper's (as `rlarm summary`)"},
+    {"--dest", CLI_DOUBLES, "X,Y", O(dest), -1, 1, 2, NULL, NULL, 0,
+     "evaluate at destination (X, Y), m, instead of the scenario's (goal build: instead "
+     "of the goal set)"},
+#if RLARM_GOAL_INPUTS > 0
+    {"--jump", CLI_INT, "STEP", O(jump), 1, 1000000, 0, NULL, NULL, 0,
+     "the goal set's random pairs with a destination that jumps at step STEP"},
+#endif
 };
 #undef O
 
 const cli_cmd_t cli_eval = {
     CMD, "evaluate trained tables from the fixed start set",
     "Runs the greedy policy (mu, no sampling) of the tables from the fixed start set\n"
-    "(and N random starts) and prints the rates.",
+    "(and N random starts) and prints the rates." EVAL_ABOUT,
     eval_opts, sizeof eval_opts / sizeof eval_opts[0], cmd_eval};
 
 /* The default trace list with --out: Section 8.4's two motions, for the figures,
@@ -134,24 +152,53 @@ static int run_traced(const char *out, const scenario_t *scn, const eval_start_t
     return 0;
 }
 
+/* The moving destination's figures: of the pairs whose arm reached the final D, the
+ * steps after the jump (also in seconds). */
+static void jump_text(FILE *f, const eval_start_t *st, const eval_result_t *res, int n, int jump,
+                      double dt)
+{
+    int reached = 0, reach_n = 0;
+    double after = 0.0;
+    for (int i = 0; i < n; i++) {
+        if (st[i].label != CS_REACHABLE)
+            continue;
+        reach_n++;
+        if (res[i].outcome == RL_EV_SUCCESS) {
+            reached++;
+            after += res[i].steps - jump;
+        }
+    }
+    fprintf(f, "after the jump at step %d: %d of %d reachable pairs reach the final D, "
+               "mean %.1f steps (%.2f s) after the jump\n",
+            jump, reached, reach_n, reached ? after / reached : 0.0,
+            reached ? after / reached * dt : 0.0);
+}
+
 /* Everything after the options and the lock: load, evaluate, write DIR's files
  * (each atomically), print the rates. */
 static int eval_run_all(const eval_opts_t *o)
 {
     const char *out = o->out, *trace = o->trace;
-    if (evalset_open(&set, CMD, o->tables, o->scenario, (int)o->n_random,
-                     (unsigned long)o->seed) != 0)
+    if (o->dest_given && o->jump)
+        return cli_error(CMD, "--jump: not with --dest (the jumps are the goal set's)");
+    if (evalset_open_task(&set, CMD, o->tables, o->scenario, (int)o->n_random,
+                          (unsigned long)o->seed, o->dest_given ? o->dest : NULL,
+                          (int)o->jump) != 0)
         return EXIT_BADARG;
+    if (o->jump >= set.scn.max_steps)
+        return cli_error(CMD, "--jump: %ld (allowed: 1 to max_steps - 1 = %d)", o->jump,
+                         set.scn.max_steps - 1);
     const scenario_t *scn = &set.scn;
     const tbl_meta_t *meta = &set.meta;
     const eval_start_t *starts = set.starts;
     const int n = set.n;
     char err[IO_PATH_MAX + 200], dflt[32];
-    if (out && !trace)
+    const int goal_set = RLARM_GOAL_INPUTS > 0 && !o->dest_given; /* pairs, no motions */
+    if (out && !trace && !goal_set)
         trace = default_traces(starts, n, dflt, sizeof dflt);
     if (trace && check_trace(trace, starts, n) != 0)
         return EXIT_BADARG;
-    eval_greedy_t g = {&meta->layout, set.w};
+    eval_greedy_t g = {&meta->layout, set.w, &meta->goal};
     for (int i = 0; i < n; i++) {
         if (out && listed(trace, starts[i].name)) {
             if (run_traced(out, scn, &starts[i], &g, &results[i]) != 0)
@@ -165,7 +212,8 @@ static int eval_run_all(const eval_opts_t *o)
     report_t rep = {0};
     rep.dir = out;
     rep.preset = meta->preset;
-    report_set_eval(&rep, starts, results, n);
+    rep.unit = goal_set ? "pairs" : NULL;
+    report_set_eval(&rep, starts, results, set.n_pairs);
     if (o->summary && report_read_log(&rep, cycles, TRAIN_MAX_CYCLES, err, sizeof err) != 0)
         return cli_fail(CMD, 1, "%s", err);
     /* The text once in memory: stdout and DIR/summary.txt get the same bytes. */
@@ -178,7 +226,22 @@ static int eval_run_all(const eval_opts_t *o)
             meta->preset, (unsigned long long)meta->seed, meta->cycles,
             arm_model_name[meta->model], meta->layout.size,
             meta->layout.hashed ? " (hashed)" : "");
+    if (goal_set)
+        fprintf(f, "%s: %d random (start, D) pairs%s\n", o->jump ? "moving destination" : "goal set",
+                set.n_pairs, o->jump ? ", D jumps to the pair's at step STEP" : "");
+    else if (o->dest_given)
+        fprintf(f, "at destination (%g, %g)\n", o->dest[0], o->dest[1]);
     report_eval_text(f, &rep);
+    if (goal_set && o->jump)
+        jump_text(f, starts, results, set.n_pairs, (int)o->jump, set.scn.dt);
+    if (goal_set && set.n > set.n_pairs) {
+        report_t grid = rep;
+        grid.unit = "grid pairs";
+        report_set_eval(&grid, starts + set.n_pairs, results + set.n_pairs, set.n - set.n_pairs);
+        fprintf(f, "destination grid: %d destinations x %d starts\n",
+                (set.n - set.n_pairs) / EVAL_GOAL_GRID_STARTS, EVAL_GOAL_GRID_STARTS);
+        report_eval_text(f, &grid);
+    }
     if (o->summary)
         report_curve_text(f, &rep);
     int rc = fclose(f) != 0 ? cli_fail(CMD, 1, "out of memory") : 0;
@@ -196,10 +259,12 @@ static int eval_run_all(const eval_opts_t *o)
 
 int cmd_eval(int argc, char **argv)
 {
-    eval_opts_t o = {"runs/last/tables.bin", NULL, NULL, NULL, 0, 1, 0};
-    const int prc = cli_parse(&cli_eval, argc, argv, &o, NULL);
+    eval_opts_t o = {"runs/last/tables.bin", NULL, NULL, NULL, 0, 1, 0, {0.0, 0.0}, 0, 0};
+    unsigned long given = 0;
+    const int prc = cli_parse(&cli_eval, argc, argv, &o, &given);
     if (prc != 0)
         return cli_exit(prc);
+    o.dest_given = cli_given(&cli_eval, given, "--dest");
     char err[IO_PATH_MAX + 200];
     const int lock = o.out ? fio_lock_dir(o.out, err, sizeof err) : -1;
     if (o.out && lock < 0)

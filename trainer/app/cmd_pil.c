@@ -47,9 +47,11 @@ typedef struct {
     long steps_checked;    /* steps compared */
 } pil_ctx_t;
 
-static int host_policy(void *vctx, const arm_state_t *s, double tau[RLARM_JOINTS], double *v)
+static int host_policy(void *vctx, const arm_state_t *s, const double dest[2],
+                       double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
+    (void)dest;
     float x[RLARM_INPUTS], t[RLARM_JOINTS];
     trainer_input(s, x);
     const uint32_t flags = ctrl_step(&c->ctrl, x, t);
@@ -68,9 +70,11 @@ static int host_policy(void *vctx, const arm_state_t *s, double tau[RLARM_JOINTS
     return 0;
 }
 
-static int pil_policy(void *vctx, const arm_state_t *s, double tau[RLARM_JOINTS], double *v)
+static int pil_policy(void *vctx, const arm_state_t *s, const double dest[2],
+                      double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
+    (void)dest;
     float x[RLARM_INPUTS];
     char line[128];
     uint32_t tf[PIL_WORDS];
@@ -211,7 +215,7 @@ int cmd_pil(int argc, char **argv)
     /* Host reference; for float tables also the trainer's greedy evaluation. */
     int greedy_same = 0;
     long faults = 0;
-    eval_greedy_t g = {&meta->layout, weights};
+    eval_greedy_t g = {&meta->layout, weights, &meta->goal};
     for (int i = 0; i < n; i++) {
         ctrl_reset(&ctx.ctrl);
         ctx.start = i;

@@ -57,7 +57,7 @@ typedef struct {
 static const cli_opt_t sim_opts[] = {
     {"--model", CLI_ENUM, NULL, O(model), 0, 0, 0, arm_model_name, NULL, 0, SIM_MODEL_HELP},
     {"--state", CLI_DOUBLES, SIM_STATE_NAMES, O(state), -SIM_MAX_RATE, SIM_MAX_RATE,
-     RLARM_INPUTS, NULL, NULL, 1, "initial angles (rad, each within 1000) and rates (rad/s)"},
+     RLARM_STATE, NULL, NULL, 1, "initial angles (rad, each within 1000) and rates (rad/s)"},
     {"--torque", CLI_DOUBLES, SIM_TORQUE_NAMES, O(torque), -SIM_MAX_TORQUE, SIM_MAX_TORQUE,
      RLARM_JOINTS, NULL, NULL, 0, "constant torques for every step, Nm (this or --torques)"},
     {"--torques", CLI_STRING, "FILE", O(file), 0, IO_NAME_MAX, 0, NULL, NULL, 0,

@@ -43,14 +43,28 @@ typedef struct {
     int model;                  /* --model: arm_model_t, -1 when not given */
     double sigma_min, sigma_max; /* --sigma-min, --sigma-max; -1 when not given */
     int literal, resume, force;  /* --literal, --resume, --force */
+    int goal_enc;               /* --goal-enc: GOAL_ENC_* (goal build) */
+    uint32_t goal_q;            /* --goal-q: elements per goal input (goal build) */
 } train_opts_t;
 
 /* The presets of learn/train.h's preset_get for this build's arm, and the default's
  * index: build/rlarm3 (three joints) has only the three-link one. */
-#if RLARM_JOINTS == 2
+#if RLARM_GOAL_INPUTS > 0
+static const char *const presets[] = {PRESET_GOAL, NULL};
+#define PRESET_DEFAULT 0
+#define PRESET_HELP "(default " PRESET_GOAL ")"
+#define PRESET_ABOUT                                                                        \
+    "\nbuild/rlarm-goal (the destination as input, Section 9.2): --preset goal, each\n"      \
+    "trial to a destination drawn from the free workspace (the scenario's goal_margin),\n"  \
+    "hashed into 262144 cells unless --size says otherwise."
+#define CYCLES_DEFAULT PRESET_GOAL_CYCLES
+#define CYCLES_HELP "cycles of the whole run (default 600)"
+/* --goal-enc's names, indexed by GOAL_ENC_* */
+static const char *const goal_encs[] = {"error", "abs", NULL};
+#elif RLARM_JOINTS == 2
 static const char *const presets[] = {"case1", "case2", NULL};
 #define PRESET_DEFAULT 1
-#define PRESET_HELP "(default case2; case2-3link: build/rlarm3)"
+#define PRESET_HELP "(default case2; case2-3link: build/rlarm3; goal: build/rlarm-goal)"
 #define PRESET_ABOUT ""
 #else
 static const char *const presets[] = {PRESET_3LINK, NULL};
@@ -60,14 +74,17 @@ static const char *const presets[] = {PRESET_3LINK, NULL};
     "\nbuild/rlarm3 (three links): --preset " PRESET_3LINK ", hashed into 262144 cells\n"  \
     "unless --size says otherwise; the scenario's model is rigid."
 #endif
+#ifndef CYCLES_DEFAULT
+#define CYCLES_DEFAULT 200u
+#define CYCLES_HELP "cycles of the whole run (default 200)"
+#endif
 
 #define O(f) offsetof(train_opts_t, f)
 static const cli_opt_t train_opts[] = {
     {"--preset", CLI_ENUM, NULL, O(preset), 0, 0, 0, presets, NULL, 0,
      "CMAC layout and learning constants of Section 8.1 " PRESET_HELP},
     {"--seed", CLI_INT, "N", O(seed), 0, 2147483647.0, 0, NULL, NULL, 0, "seed (default 1)"},
-    {"--cycles", CLI_UINT, "N", O(cycles), 1, 100000, 0, NULL, NULL, 0,
-     "cycles of the whole run (default 200)"},
+    {"--cycles", CLI_UINT, "N", O(cycles), 1, 100000, 0, NULL, NULL, 0, CYCLES_HELP},
     {"--trials", CLI_UINT, "N", O(trials), 1, 1000000, 0, NULL, NULL, 0,
      "trials per cycle (default 5000)"},
     {"--out", CLI_STRING, "DIR", O(out), 0, IO_DIR_MAX, 0, NULL, NULL, 0,
@@ -89,6 +106,12 @@ static const cli_opt_t train_opts[] = {
      "upper bound of the exploration sigma (default: the preset's)"},
     {"--literal", CLI_FLAG, NULL, O(literal), 0, 0, 0, NULL, NULL, 0,
      "drop the mu and sigma bounds: the paper as printed (it diverges)"},
+#if RLARM_GOAL_INPUTS > 0
+    {"--goal-enc", CLI_ENUM, NULL, O(goal_enc), 0, 0, 0, goal_encs, NULL, 0,
+     "goal inputs: the error D - tip, or the destination D (default error)"},
+    {"--goal-q", CLI_UINT, "N", O(goal_q), 1, PRESET_GOAL_MAX_Q, 0, NULL, NULL, 0,
+     "elements per goal input over 0.96 m (default 6)"},
+#endif
 };
 #undef O
 
@@ -102,7 +125,7 @@ const cli_cmd_t cli_train = {
 /* Which of the options that change results were given (a resume compares only
  * those with the checkpoint; the others keep their defaults). */
 typedef struct {
-    int preset, seed, trials, size, sigma_min, sigma_max;
+    int preset, seed, trials, size, sigma_min, sigma_max, goal_enc, goal_q;
 } given_t;
 
 /* given_t of cli_parse's bits. */
@@ -111,7 +134,8 @@ static given_t given_of(unsigned long bits)
     const cli_cmd_t *c = &cli_train;
     const given_t g = {cli_given(c, bits, "--preset"),    cli_given(c, bits, "--seed"),
                        cli_given(c, bits, "--trials"),    cli_given(c, bits, "--size"),
-                       cli_given(c, bits, "--sigma-min"), cli_given(c, bits, "--sigma-max")};
+                       cli_given(c, bits, "--sigma-min"), cli_given(c, bits, "--sigma-max"),
+                       cli_given(c, bits, "--goal-enc"),  cli_given(c, bits, "--goal-q")};
     return g;
 }
 
@@ -175,6 +199,7 @@ static void fill_meta(run_t *r, uint32_t kind, uint32_t cycles)
     m->seed = (uint64_t)r->o.seed;
     m->cycles = cycles;
     m->prng = r->t.agent.prng;
+    m->goal = r->preset.goal;
     if (kind == TBL_KIND_CHECKPOINT) {
         /* the log is flushed: its crc and bytes are those of the file */
         m->run.trials = (uint32_t)r->o.trials;
@@ -249,6 +274,11 @@ static int setup_new(run_t *r)
     if (preset_get(presets[r->o.preset], &r->scn, r->o.size, &r->preset) != 0)
         return cli_error(CMD, "--size: %u must be a power of two (64..%u) for hashing",
                          (unsigned)r->o.size, RLARM_CMAC_CAPACITY);
+#if RLARM_GOAL_INPUTS > 0
+    if (preset_goal_inputs(&r->preset, (uint32_t)r->o.goal_enc, r->o.goal_q) != 0)
+        return cli_error(CMD, "--goal-q: %u elements (allowed: 1 to %u)", (unsigned)r->o.goal_q,
+                         PRESET_GOAL_MAX_Q);
+#endif
     learner_params_t *p = &r->preset.params;
     if (r->o.sigma_min > 0)
         p->sigma_min = (float)r->o.sigma_min;
@@ -293,6 +323,14 @@ static int check_resume_opts(const run_t *r, const tbl_meta_t *m)
     if (g->sigma_max && (float)o->sigma_max != p->sigma_max)
         return cli_error(CMD, "--sigma-max: the checkpoint was trained with %g",
                          (double)p->sigma_max);
+#if RLARM_GOAL_INPUTS > 0
+    if (g->goal_enc && (uint32_t)o->goal_enc != m->goal.enc)
+        return cli_error(CMD, "--goal-enc: the checkpoint was trained with %s",
+                         goal_encs[m->goal.enc]);
+    if (g->goal_q && o->goal_q != m->layout.q[RLARM_STATE])
+        return cli_error(CMD, "--goal-q: the checkpoint was trained with %u",
+                         (unsigned)m->layout.q[RLARM_STATE]);
+#endif
     if (o->literal && isfinite(p->mu_max))
         return cli_error(CMD, "--literal: the checkpoint was trained with the mu and sigma "
                               "bounds");
@@ -323,6 +361,7 @@ static int setup_resume(run_t *r, uint32_t *done)
     memcpy(r->preset.name, m.preset, sizeof r->preset.name);
     r->preset.layout = m.layout;
     r->preset.params = m.params;
+    r->preset.goal = m.goal;
     r->o.seed = (long)m.seed;
     r->o.trials = m.run.trials;
     trainer_init(&r->t, &r->scn, &r->preset, weights, m.seed, 0);
@@ -411,7 +450,16 @@ int cmd_train(int argc, char **argv)
 {
     static run_t r;
     memset(&r, 0, sizeof r);
-    r.o = (train_opts_t){PRESET_DEFAULT, 1, 200, TRAIN_CYCLE_TRIALS, 5, 0, NULL, NULL, -1, -1, -1, 0, 0, 0};
+    r.o = (train_opts_t){PRESET_DEFAULT, 1, CYCLES_DEFAULT, TRAIN_CYCLE_TRIALS, 5, 0, NULL, NULL,
+                         -1, -1, -1, 0, 0, 0, GOAL_ENC_ERROR, PRESET_GOAL_Q};
+#if RLARM_GOAL_INPUTS == 0
+    /* the goal preset is another build's: say which, not only what this one has */
+    for (int i = 1; i + 1 < argc; i++)
+        if (strcmp(argv[i], "--preset") == 0 && strcmp(argv[i + 1], PRESET_GOAL) == 0)
+            return cli_error(CMD, "--preset: goal (the destination as input) is build/rlarm-goal's "
+                                  "preset (make build/rlarm-goal; allowed here: %s)",
+                             RLARM_JOINTS == 2 ? "case1, case2" : PRESET_3LINK);
+#endif
     r.log.fd = -1;
     r.lock = -1;
     unsigned long given = 0;

@@ -125,7 +125,7 @@ int pil_learn(const pil_learn_t *o)
         arm_state_t s0;
         rl_event_kind_t end;
         trainer_random_start(o->scn, &g, &s0);
-        rc = trainer_episode(o->scn, arm_step, &s0, learn_step, &c, &block, &end);
+        rc = trainer_episode(o->scn, &o->meta->goal, arm_step, &s0, learn_step, &c, &block, &end);
         if (rc == 0 && (block.trials == (uint32_t)o->block || c.trial + 1 == o->trials)) {
             printf("pil learn: trials %d-%d: success %u, collision %u, timeout %u\n",
                    c.trial + 2 - (int)block.trials, c.trial + 1, (unsigned)block.successes,

@@ -41,8 +41,12 @@ static void tally_text(FILE *f, const char *what, const eval_tally_t *t)
 
 void report_eval_text(FILE *f, const report_t *r)
 {
-    tally_text(f, "reachable starts", &r->reach);
-    tally_text(f, "all starts", &r->all);
+    char reach[24], all[24];
+    const char *unit = r->unit ? r->unit : "starts";
+    snprintf(reach, sizeof reach, "reachable %s", unit);
+    snprintf(all, sizeof all, "all %s", unit);
+    tally_text(f, reach, &r->reach);
+    tally_text(f, all, &r->all);
 }
 
 void report_curve_text(FILE *f, const report_t *r)

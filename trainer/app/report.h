@@ -18,6 +18,7 @@ typedef struct {
     const eval_start_t *starts;   /* the starts and results (for the motions) */
     const eval_result_t *results;
     int n;                        /* how many */
+    const char *unit;             /* what the evaluation counts: "starts" (NULL) or "pairs" */
 } report_t;
 
 /* Fill r->curve from DIR/log.csv (buffer c of max cycles). 0, or -1 with a message. */

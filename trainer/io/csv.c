@@ -139,6 +139,10 @@ int csv_eval_write(const char *dir, const eval_start_t *st, const eval_result_t 
         fio_printf(&f, "%s,", st[i].name);
         for (int j = 0; j < RLARM_JOINTS; j++)
             fio_printf(&f, "%.6f,", st[i].th[j]);
+#if RLARM_GOAL_INPUTS > 0
+        fio_printf(&f, "%.6f,%.6f,%.6f,%.6f,%d,", st[i].dest[0], st[i].dest[1], st[i].first[0],
+                   st[i].first[1], st[i].jump);
+#endif
         fio_printf(&f, "%s,%s,%d,", st[i].label == CS_REACHABLE ? "reachable" : "trapped",
                 eval_outcome_name(res[i].outcome), res[i].steps);
         if (res[i].outcome == RL_EV_SUCCESS)
@@ -357,6 +361,14 @@ int csv_eval_read(const char *path, eval_start_t *st, eval_result_t *res, int ma
             if (rd_double(&r, col, 0, &e->th[j]) != 0)
                 return rd_close(&r, -1);
         }
+#if RLARM_GOAL_INPUTS > 0
+        unsigned long long jump;
+        if (rd_double(&r, "dest_x", 0, &e->dest[0]) || rd_double(&r, "dest_y", 0, &e->dest[1]) ||
+            rd_double(&r, "first_x", 0, &e->first[0]) ||
+            rd_double(&r, "first_y", 0, &e->first[1]) || rd_uint(&r, "jump", 1000000u, &jump))
+            return rd_close(&r, -1);
+        e->jump = (int)jump;
+#endif
         const char *label = rd_text(&r);
         if (!label || (strcmp(label, "reachable") != 0 && strcmp(label, "trapped") != 0))
             return rd_close(&r, rd_fail(&r, "label", "not reachable or trapped"));

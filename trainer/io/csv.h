@@ -55,8 +55,14 @@ int csv_log_read(const char *path, summary_cycle_t *c, int max, int *n, char *er
 #else
 #error "no eval.csv header for this RLARM_JOINTS (2 or 3)"
 #endif
+/* Goal builds: each row's destination (and, with a jump, the first one and the step). */
+#if RLARM_GOAL_INPUTS > 0
+#define CSV_EVAL_GOAL "dest_x,dest_y,first_x,first_y,jump,"
+#else
+#define CSV_EVAL_GOAL ""
+#endif
 #define CSV_EVAL_HEADER                                                                     \
-    "start," CSV_EVAL_THETAS "label,outcome,steps,arrival_speed,torque_change\n"
+    "start," CSV_EVAL_THETAS CSV_EVAL_GOAL "label,outcome,steps,arrival_speed,torque_change\n"
 
 /* Read an eval.csv (as csv_eval_write writes it) into st and res [0..max): *n rows.
  * 0, or -1 with a message naming the line and column in err. */

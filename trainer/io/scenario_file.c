@@ -17,6 +17,11 @@
 #include "sim/scenario_check.h"
 
 #define SCN_LINE_MAX 512
+#if RLARM_GOAL_INPUTS > 0
+#define SCN_GOAL_KEYS ", goal_margin"
+#else
+#define SCN_GOAL_KEYS ""
+#endif
 
 
 
@@ -105,6 +110,9 @@ static double *field_ptr(scenario_t *s, scn_field_t f)
     case SCN_F_TOL: return &s->tol;
     case SCN_F_CHECK: return &s->check_step;
     case SCN_F_ARRIVE: return &s->arrive_speed;
+#if RLARM_GOAL_INPUTS > 0
+    case SCN_F_GOALMARGIN: return &s->goal_margin;
+#endif
     default: return NULL;
     }
 }
@@ -118,7 +126,7 @@ static int set_field(scn_reader_t *r, const char *key, char *val, scn_fail_t *e)
         scn_fail(e, SCN_F_COUNT, 0,
                  "unknown key (allowed: model, dt, substep, torque_max, max_steps, "
                  "theta1_min, theta1_max, theta2_min, theta2_max, dest, tol, "
-                 "check_step, arrive_speed, obstacle)");
+                 "check_step, arrive_speed, obstacle" SCN_GOAL_KEYS ")");
         snprintf(e->name, sizeof e->name, "%.39s", key);
         return -1;
     }
@@ -285,6 +293,9 @@ unsigned long scn_hash(const scenario_t *s)
         n = put(buf, n, cap, "point_m", a->pt[k].m);
     }
     n = put(buf, n, cap, "g", a->g);
+#endif
+#if RLARM_GOAL_INPUTS > 0
+    n = put(buf, n, cap, "goal_margin", s->goal_margin); /* goal builds only, as above */
 #endif
     if (n > cap - 1)
         n = cap - 1; /* cannot happen: 2 KB holds 46 lines of at most 36 characters

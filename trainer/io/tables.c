@@ -147,6 +147,10 @@ static void header_of(const tbl_meta_t *m, tbl_header_t *h)
     h->prng_inc[0] = m->prng.inc;
     h->prng_spare[0] = m->prng.spare;
     h->prng_has_spare[0] = m->prng.has_spare;
+#if RLARM_GOAL_INPUTS > 0
+    h->goal_enc[0] = m->goal.enc;
+    memcpy(h->goal_link, m->goal.link, sizeof h->goal_link);
+#endif
 }
 
 #define PUT(name, type, count, what)                                                       \
@@ -326,6 +330,14 @@ static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, si
     m->prng.inc = h.prng_inc[0];
     m->prng.spare = h.prng_spare[0];
     m->prng.has_spare = h.prng_has_spare[0];
+    memset(&m->goal, 0, sizeof m->goal);
+#if RLARM_GOAL_INPUTS > 0
+    m->goal.enc = h.goal_enc[0];
+    memcpy(m->goal.link, h.goal_link, sizeof m->goal.link);
+    if (goal_geom_check(&m->goal) != GOAL_OK)
+        return fail(err, errlen, TBL_E_VALUE, path,
+                    "invalid goal inputs (allowed: goal_enc 0 or 1, link lengths finite, > 0)");
+#endif
     const int prc = learner_params_check(p);
     if (prc != LEARNER_OK) {
         snprintf(msg, sizeof msg, "invalid learning parameters: %s", learner_status_name(prc));

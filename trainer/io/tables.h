@@ -23,6 +23,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "rlarm_cmac.h"
+#include "rlarm_goal.h"
 #include "rlarm_learner.h"
 #include "rlarm_prng.h"
 #include "sim/scenario.h"
@@ -35,7 +36,9 @@
 
 /* The header, X(name, type, count, what) per field in file order; type U32, U64
  * or F32 (count numbers) or CHR (count bytes). N = RLARM_INPUTS = 2J inputs
- * (th1, th1dot, th2, th2dot). */
+ * (th1, th1dot, th2, th2dot), and in goal builds the two goal inputs after them;
+ * goal builds (build/rlarm-goal) end the header with TBL_GOAL_FIELDS, so that the
+ * other builds' files stay as they were. */
 #define TBL_HEADER_FIELDS(X)                                                               \
     X(magic, CHR, 8, "\"RLARMTB\" and a NUL (TBL_MAGIC)")                                   \
     X(version, U32, 1, "format version (TBL_VERSION)")                                       \
@@ -67,7 +70,17 @@
     X(prng_state, U64, 1, "PRNG state after the last cycle: a checkpoint resumes from it")   \
     X(prng_inc, U64, 1, "PRNG increment")                                                    \
     X(prng_spare, F32, 1, "PRNG spare Gaussian")                                             \
-    X(prng_has_spare, U32, 1, "PRNG has_spare")
+    X(prng_has_spare, U32, 1, "PRNG has_spare")                                             \
+    TBL_GOAL_FIELDS(X)
+
+/* How the goal inputs are made (rlarm_goal.h's goal_geom_t): goal builds only. */
+#if RLARM_GOAL_INPUTS > 0
+#define TBL_GOAL_FIELDS(X)                                                                 \
+    X(goal_enc, U32, 1, "goal inputs: 0 the error D - tip, 1 the destination D")           \
+    X(goal_link, F32, RLARM_JOINTS, "link lengths of the goal inputs' kinematics, m")
+#else
+#define TBL_GOAL_FIELDS(X)
+#endif
 
 #define TBL_CTYPE_U32 uint32_t
 #define TBL_CTYPE_U64 uint64_t
@@ -135,6 +148,7 @@ typedef struct {
     uint64_t seed;                 /* training seed */
     uint32_t cycles;               /* cycles trained */
     prng_t prng;                   /* generator after the last cycle */
+    goal_geom_t goal;              /* the goal inputs (goal builds; zero elsewhere) */
     tbl_run_t run;                 /* checkpoint only: the run it belongs to */
 } tbl_meta_t;
 

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "learn/train.h"
+#include "sim/scenario_check.h"
 
 /* Section 8.4's two motions: tip (0.36, 0.20) between B and C in the top right, and
  * tip (0.30, -0.15) below C on the right, each at an IK solution that is free. With
@@ -12,8 +13,8 @@
  * two make the paper's 0.25 m link 2, so the tip is at the same place. */
 #if RLARM_JOINTS == 2
 static const eval_start_t motions[2] = {
-    {"motion1", {2.643, 1.080}, CS_REACHABLE},
-    {"motion2", {1.948, 1.596}, CS_REACHABLE},
+    {.name = "motion1", .th = {2.643, 1.080}, .label = CS_REACHABLE},
+    {.name = "motion2", .th = {1.948, 1.596}, .label = CS_REACHABLE},
 };
 #else
 static const eval_start_t motions[2] = {
@@ -22,12 +23,13 @@ static const eval_start_t motions[2] = {
 };
 #endif
 
-int eval_greedy(void *ctx, const arm_state_t *s, double tau[RLARM_JOINTS], double *v)
+int eval_greedy(void *ctx, const arm_state_t *s, const double dest[2], double tau[RLARM_JOINTS],
+                double *v)
 {
     const eval_greedy_t *g = ctx;
     float x[RLARM_INPUTS], out[RLARM_FUNCS];
     uint32_t tiles[RLARM_CMAC_K];
-    trainer_input(s, x);
+    trainer_observe(g->goal, dest, s, x);
     cmac_tiles(g->layout, x, tiles);
     cmac_read(g->w, tiles, out);
     for (int j = 0; j < RLARM_JOINTS; j++)
@@ -48,6 +50,11 @@ static int add_start(const scenario_t *s, const cspace_t *map, const char *name,
     for (int j = 0; j < RLARM_JOINTS; j++)
         e->th[j] = th[j];
     e->label = cspace_label(map, th) == CS_REACHABLE ? CS_REACHABLE : CS_TRAPPED;
+#if RLARM_GOAL_INPUTS > 0
+    for (int i = 0; i < 2; i++)
+        e->dest[i] = e->first[i] = s->dest[i];
+    e->jump = 0;
+#endif
     return n + 1;
 }
 
@@ -79,6 +86,72 @@ int eval_starts(const scenario_t *s, const cspace_t *map, int n_random, unsigned
     }
     return n;
 }
+
+#if RLARM_GOAL_INPUTS > 0
+/* Pair n: a random start for destination d (labelled by the map of d), named name. */
+static int add_pair(const scenario_t *s, cspace_t *map, prng_t *g, const double d[2],
+                    const char *name, eval_start_t *out, int n, int max)
+{
+    scenario_t task = *s;
+    arm_state_t st;
+    task.dest[0] = d[0];
+    task.dest[1] = d[1];
+    cspace_set_dest(map, &task);
+    trainer_random_start(&task, g, &st);
+    return add_start(&task, map, name, st.th, out, n, max);
+}
+
+/* 1 when training could draw d: in reach, clear of the obstacles by goal_margin, and
+ * the tip of some collision-free configuration in the joint box (an IK solution). */
+static int grid_dest_ok(const scenario_t *s, const double d[2])
+{
+    double sol[2][2];
+    rl_event_t ev;
+    if (!scn_dest_clear(s, d) || arm_ik(s, d, sol) <= 0)
+        return 0;
+    for (int k = 0; k < 2; k++)
+        if (!arm_collides(s, sol[k], &ev))
+            return 1;
+    return 0;
+}
+
+int eval_goal_pairs(const scenario_t *s, cspace_t *map, int jump, eval_start_t *out, int max,
+                    int *n_pairs)
+{
+    char name[16];
+    prng_t g;
+    int n = 0;
+    prng_seed(&g, EVAL_GOAL_SEED, EVAL_PRNG_STREAM);
+    for (int r = 0; r < EVAL_GOAL_PAIRS; r++) {
+        double d[2];
+        trainer_random_dest(s, &g, d);
+        snprintf(name, sizeof name, "pair%04d", r);
+        n = add_pair(s, map, &g, d, name, out, n, max);
+    }
+    *n_pairs = n;
+    if (jump > 0) {
+        for (int i = 0; i < n; i++) {
+            const eval_start_t *next = &out[(i + 1) % n];
+            out[i].first[0] = next->dest[0];
+            out[i].first[1] = next->dest[1];
+            out[i].jump = jump;
+        }
+        return n;
+    }
+    for (int c = 0; c < EVAL_GOAL_GRID_N * EVAL_GOAL_GRID_N; c++) {
+        const double half = 0.5 * (EVAL_GOAL_GRID_N - 1);
+        const double d[2] = {(c % EVAL_GOAL_GRID_N - half) * EVAL_GOAL_GRID_STEP,
+                             (c / EVAL_GOAL_GRID_N - half) * EVAL_GOAL_GRID_STEP};
+        if (!grid_dest_ok(s, d))
+            continue;
+        for (int k = 0; k < EVAL_GOAL_GRID_STARTS; k++) {
+            snprintf(name, sizeof name, "d%03d_%d", c, k);
+            n = add_pair(s, map, &g, d, name, out, n, max);
+        }
+    }
+    return n;
+}
+#endif
 
 void eval_tally(const eval_start_t *st, const eval_result_t *res, int n, int only_reachable,
                 eval_tally_t *t)
@@ -124,11 +197,26 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
         st.th[j] = start->th[j];
         st.thd[j] = 0.0;
     }
+#if RLARM_GOAL_INPUTS > 0
+    /* the pair's task: the scenario with its destination (first, before a jump) */
+    scenario_t task = *s;
+    const int jump = start->jump;
+    for (int i = 0; i < 2; i++)
+        task.dest[i] = jump > 0 ? start->first[i] : start->dest[i];
+    s = &task;
+#else
+    const int jump = 0;
+#endif
     int step = 0;
     res->outcome = RL_EV_NONE;
     res->arrival_speed = 0.0;
     for (; step < s->max_steps; step++) {
-        const int rc = policy(ctx, &st, tau, &v);
+#if RLARM_GOAL_INPUTS > 0
+        if (jump > 0 && step == jump)
+            for (int i = 0; i < 2; i++)
+                task.dest[i] = start->dest[i];
+#endif
+        const int rc = policy(ctx, &st, s->dest, tau, &v);
         if (rc != 0)
             return rc;
         /* The trace and the chattering measure show what the arm applies. */
@@ -141,6 +229,8 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
         if (trace)
             trace(trace_ctx, step, step * s->dt, &st, tau, v, "none");
         arm_step(s, &st, tau, 0, &ev);
+        if (ev.kind == RL_EV_SUCCESS && step < jump)
+            ev.kind = RL_EV_NONE; /* at the first destination before the jump: go on */
         if (reward_terminal(ev.kind)) {
             step++;
             break;
@@ -154,7 +244,7 @@ int eval_run(const scenario_t *s, const eval_start_t *start, eval_policy_fn poli
     if (trace) {
         const double zero[RLARM_JOINTS] = {0.0};
         double vend = 0.0, ignored[RLARM_JOINTS];
-        policy(ctx, &st, ignored, &vend);
+        policy(ctx, &st, s->dest, ignored, &vend);
         trace(trace_ctx, step, step * s->dt, &st, zero, vend, eval_outcome_name(res->outcome));
     }
     return 0;

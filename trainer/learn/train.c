@@ -4,6 +4,11 @@
 #include <math.h>
 #include <string.h>
 #include "rlarm_reward.h"
+#include "sim/scenario_check.h"
+
+#if RLARM_GOAL_INPUTS > 0 && RLARM_JOINTS != 2
+#error "the goal preset is for the two-link arm"
+#endif
 
 #define CYCLE_VEL_LO (-12.0f)  /* rad/s: Q = 6 elements of 4 rad/s cover -12..12 */
 #define VEL_WIDTH 4.0f
@@ -13,13 +18,16 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
 {
     float pos_width;
     uint32_t pos_q, joints = 2u;
+    const int goal = strcmp(name, PRESET_GOAL) == 0;
+    if (goal != (RLARM_GOAL_INPUTS > 0))
+        return -1; /* the goal build has the goal preset only */
     if (strcmp(name, "case1") == 0) {
         pos_width = 1.0f; /* resolution 0.25 rad */
         pos_q = 6u;
-    } else if (strcmp(name, "case2") == 0 || strcmp(name, PRESET_3LINK) == 0) {
+    } else if (strcmp(name, "case2") == 0 || strcmp(name, PRESET_3LINK) == 0 || goal) {
         pos_width = 0.5f; /* resolution 0.125 rad */
         pos_q = 12u;
-        joints = strcmp(name, "case2") == 0 ? 2u : 3u;
+        joints = strcmp(name, PRESET_3LINK) == 0 ? 3u : 2u;
     } else {
         return -1;
     }
@@ -36,6 +44,21 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
         q[2 * j + 1] = VEL_Q;
         direct *= pos_q * VEL_Q;
     }
+    memset(&p->goal, 0, sizeof p->goal);
+#if RLARM_GOAL_INPUTS > 0
+    for (int i = RLARM_STATE; i < RLARM_INPUTS; i++) {
+        lo[i] = PRESET_GOAL_LO;
+        width[i] = PRESET_GOAL_SPAN / (float)PRESET_GOAL_Q;
+        q[i] = PRESET_GOAL_Q;
+        direct *= PRESET_GOAL_Q;
+    }
+    /* 4 x 12^2 x 6^4 = 746,496 cells direct; hashed by default */
+    if (size == 0u)
+        size = PRESET_GOAL_SIZE;
+    p->goal.enc = GOAL_ENC_ERROR;
+    p->goal.link[0] = (float)ARM_L1;
+    p->goal.link[1] = (float)ARM_L2;
+#endif
     /* three links: 4 x 12^3 x 6^3 = 1.5 M cells direct; hashed by default */
     if (size == 0u && RLARM_JOINTS > 2)
         size = PRESET_3LINK_SIZE;
@@ -48,11 +71,36 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
     return 0;
 }
 
+#if RLARM_GOAL_INPUTS > 0
+int preset_goal_inputs(preset_t *p, uint32_t enc, uint32_t q)
+{
+    cmac_layout_t *L = &p->layout;
+    float lo[RLARM_INPUTS], width[RLARM_INPUTS];
+    uint32_t qs[RLARM_INPUTS];
+    if ((enc != GOAL_ENC_ERROR && enc != GOAL_ENC_ABS) || q < 1u || q > PRESET_GOAL_MAX_Q)
+        return -1;
+    for (int i = 0; i < RLARM_INPUTS; i++) {
+        const int g = i >= RLARM_STATE;
+        lo[i] = L->lo[i];
+        width[i] = g ? PRESET_GOAL_SPAN / (float)q : L->width[i];
+        qs[i] = g ? q : L->q[i];
+    }
+    if (cmac_layout_init(L, lo, width, qs, L->size) != CMAC_OK)
+        return -1;
+    p->goal.enc = enc;
+    return 0;
+}
+#endif
+
 int trainer_init(trainer_t *t, const scenario_t *s, const preset_t *p, float *w, uint64_t seed,
                  int init)
 {
     t->scn = s;
     t->step = arm_step;
+#if RLARM_GOAL_INPUTS > 0
+    t->goal = p->goal;
+    t->trial = *s;
+#endif
     return agent_init(&t->agent, &p->layout, &p->params, w, init, seed);
 }
 
@@ -62,6 +110,19 @@ void trainer_input(const arm_state_t *s, float x[RLARM_INPUTS])
         x[2 * j] = (float)s->th[j];
         x[2 * j + 1] = (float)s->thd[j];
     }
+}
+
+void trainer_observe(const goal_geom_t *goal, const double dest[2], const arm_state_t *s,
+                     float x[RLARM_INPUTS])
+{
+    trainer_input(s, x);
+#if RLARM_GOAL_INPUTS > 0
+    const float d[2] = {(float)dest[0], (float)dest[1]};
+    goal_inputs(goal, d, x);
+#else
+    (void)goal;
+    (void)dest;
+#endif
 }
 
 /* Uniform double in [lo, hi) from 32 random bits. */
@@ -80,6 +141,21 @@ void trainer_random_start(const scenario_t *s, prng_t *g, arm_state_t *st)
         st->thd[j] = 0.0;
 }
 
+#if RLARM_GOAL_INPUTS > 0
+void trainer_random_dest(const scenario_t *s, prng_t *g, double dest[2])
+{
+    double th[RLARM_JOINTS], p[RLARM_JOINTS + 1][2];
+    rl_event_t ev;
+    do {
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            th[j] = uniform_in(g, s->th_min[j], s->th_max[j]);
+        arm_points(s, th, p);
+    } while (arm_collides(s, th, &ev) || !scn_dest_clear(s, p[RLARM_JOINTS]));
+    dest[0] = p[RLARM_JOINTS][0];
+    dest[1] = p[RLARM_JOINTS][1];
+}
+#endif
+
 double trainer_speed(const arm_state_t *s)
 {
     double v = 0.0;
@@ -88,10 +164,35 @@ double trainer_speed(const arm_state_t *s)
     return v;
 }
 
+/* The task of t's current trial: the scenario, or (goal builds) it with the
+ * trial's destination. */
+static const scenario_t *trial_task(const trainer_t *t)
+{
+#if RLARM_GOAL_INPUTS > 0
+    return &t->trial;
+#else
+    return t->scn;
+#endif
+}
+
+/* The goal inputs' geometry of t (NULL without goal inputs). */
+static const goal_geom_t *trial_goal(const trainer_t *t)
+{
+#if RLARM_GOAL_INPUTS > 0
+    return &t->goal;
+#else
+    (void)t;
+    return NULL;
+#endif
+}
+
 rl_event_kind_t trainer_trial(trainer_t *t, train_stats_t *st)
 {
     arm_state_t arm;
-    trainer_random_start(t->scn, &t->agent.prng, &arm);
+#if RLARM_GOAL_INPUTS > 0
+    trainer_random_dest(t->scn, &t->agent.prng, t->trial.dest);
+#endif
+    trainer_random_start(trial_task(t), &t->agent.prng, &arm);
     return trainer_trial_from(t, &arm, st);
 }
 
@@ -106,12 +207,14 @@ rl_event_kind_t trainer_trial_from(trainer_t *t, const arm_state_t *start, train
 {
     rl_event_kind_t end;
     agent_reset(&t->agent);
-    (void)trainer_episode(t->scn, t->step, start, agent_learn, &t->agent, st, &end);
+    (void)trainer_episode(trial_task(t), trial_goal(t), t->step, start, agent_learn, &t->agent,
+                          st, &end);
     return end;
 }
 
-int trainer_episode(const scenario_t *s, trainer_step_fn step_fn, const arm_state_t *start,
-                    trainer_learn_fn learn, void *ctx, train_stats_t *st, rl_event_kind_t *out)
+int trainer_episode(const scenario_t *s, const goal_geom_t *goal, trainer_step_fn step_fn,
+                    const arm_state_t *start, trainer_learn_fn learn, void *ctx,
+                    train_stats_t *st, rl_event_kind_t *out)
 {
     arm_state_t arm = *start;
     float x[RLARM_INPUTS], tau[RLARM_JOINTS];
@@ -120,7 +223,7 @@ int trainer_episode(const scenario_t *s, trainer_step_fn step_fn, const arm_stat
     int rc;
 
     *out = RL_EV_NONE;
-    trainer_input(&arm, x);
+    trainer_observe(goal, s->dest, &arm, x);
     st->trials++;
     if ((rc = learn(ctx, x, 0.0f, AGENT_GO, tau)) != 0)
         return rc;
@@ -132,7 +235,7 @@ int trainer_episode(const scenario_t *s, trainer_step_fn step_fn, const arm_stat
         step_fn(s, &arm, torque, 0, &ev);
         const float r = reward_schedule(&ev);
         const int terminal = reward_terminal(ev.kind);
-        trainer_input(&arm, x);
+        trainer_observe(goal, s->dest, &arm, x);
         rc = learn(ctx, x, r,
                    terminal ? AGENT_TERMINAL : step + 1 < s->max_steps ? AGENT_GO : AGENT_TIMEOUT,
                    tau);

@@ -107,6 +107,14 @@ void cspace_build(cspace_t *m, const scenario_t *s)
         m->th_max[j] = s->th_max[j];
     }
     label_cells(m, s);
+    cspace_set_dest(m, s);
+}
+
+void cspace_set_dest(cspace_t *m, const scenario_t *s)
+{
+    for (int c = 0; c < CSPACE_CELLS; c++)
+        if (m->cell[c] == CS_REACHABLE)
+            m->cell[c] = CS_TRAPPED;
     m->n_reachable = 0;
     flood(m, seed_cells(m, s));
 }

@@ -32,6 +32,11 @@ typedef struct {
 /* Build the map of s (collision test at each cell centre, then the flood fill). */
 void cspace_build(cspace_t *m, const scenario_t *s);
 
+/* The map of m's scenario for s's destination: the free cells as they are (s has m's
+ * joint box and obstacles), the flood fill again from s->dest. cspace_build's map for
+ * s, without the collision tests (the goal evaluation labels a pair per D). */
+void cspace_set_dest(cspace_t *m, const scenario_t *s);
+
 /* The label of the cell holding configuration th; CS_BLOCKED outside the box. */
 cs_label_t cspace_label(const cspace_t *m, const double th[RLARM_JOINTS]);
 

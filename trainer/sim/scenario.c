@@ -36,6 +36,9 @@ void scn_default(scenario_t *s)
     s->max_steps = 100;
     s->n_obstacles = 3;
     memcpy(s->obs, obs, sizeof obs);
+#if RLARM_GOAL_INPUTS > 0
+    s->goal_margin = 0.05;
+#endif
 #if RLARM_JOINTS == 2
     nlink_paper_arm(&s->links);
 #elif RLARM_JOINTS == 3

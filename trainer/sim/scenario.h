@@ -41,6 +41,10 @@ typedef struct {
     int max_steps;            /* steps per trial before timeout (100) */
     int n_obstacles;          /* 0..SCN_MAX_OBSTACLES */
     scn_rect_t obs[SCN_MAX_OBSTACLES]; /* obstacles; the default has A, B, C */
+#if RLARM_GOAL_INPUTS > 0
+    double goal_margin;       /* goal builds: a drawn destination is at least this far from
+                                 every obstacle, m (0.05; learn/train.h, trainer_random_dest) */
+#endif
     nlink_arm_t links;        /* the arm link by link: builds with more than two joints
                                  simulate it (rigid); the 2-joint build's copy is the
                                  paper's arm, which arm.c has built in */

@@ -28,6 +28,9 @@ const char *const scn_field_name[SCN_F_COUNT] = {
     [SCN_F_TOL] = "tol",              [SCN_F_CHECK] = "check_step",
     [SCN_F_ARRIVE] = "arrive_speed",
     [SCN_F_OBS] = "obstacle",
+#if RLARM_GOAL_INPUTS > 0
+    [SCN_F_GOALMARGIN] = "goal_margin",
+#endif
 };
 
 /* Allowed range of each number-valued field: wide enough for any sensible task,
@@ -40,6 +43,9 @@ const scn_range_t scn_field_range[SCN_F_COUNT] = {
     [SCN_F_DEST] = {-SCN_REACH, SCN_REACH}, [SCN_F_TOL] = {1e-4, 0.2},
     [SCN_F_CHECK] = {1e-3, 0.1},       [SCN_F_OBS] = {-2.0, 2.0},
     [SCN_F_ARRIVE] = {0.01, SCN_NO_SPEED_LIMIT},
+#if RLARM_GOAL_INPUTS > 0
+    [SCN_F_GOALMARGIN] = {0.0, 0.2},
+#endif
 };
 
 #define SCN_MAX_SUBSTEPS 1000 /* dt / substep */
@@ -108,7 +114,11 @@ static int check_ranges(const scenario_t *s, scn_fail_t *e)
              {SCN_F_DEST, s->dest[1]},
              {SCN_F_TOL, s->tol},
              {SCN_F_CHECK, s->check_step},
-             {SCN_F_ARRIVE, s->arrive_speed}};
+             {SCN_F_ARRIVE, s->arrive_speed},
+#if RLARM_GOAL_INPUTS > 0
+             {SCN_F_GOALMARGIN, s->goal_margin},
+#endif
+    };
     if (s->model != ARM_MODEL_PAPER && s->model != ARM_MODEL_RIGID)
         return scn_fail(e, SCN_F_MODEL, 0, "unknown model (allowed: paper, rigid)");
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
@@ -235,10 +245,53 @@ static int check_room(const scenario_t *s, scn_fail_t *e)
                 free_n, cells, ROOM_MIN);
 }
 
+#if RLARM_GOAL_INPUTS > 0
+int scn_dest_clear(const scenario_t *s, const double p[2])
+{
+    for (int k = 0; k < s->n_obstacles; k++) {
+        const scn_rect_t *r = &s->obs[k];
+        const double dx = fmax(fmax(r->x0 - p[0], p[0] - r->x1), 0.0);
+        const double dy = fmax(fmax(r->y0 - p[1], p[1] - r->y1), 0.0);
+        if (dx * dx + dy * dy < s->goal_margin * s->goal_margin)
+            return 0;
+    }
+    return 1;
+}
+
+/* Room for destinations: the goal trainer draws them by rejection (a free
+ * configuration whose tip is clear of the obstacles by goal_margin) and would never
+ * find one without enough such configurations on the room grid. */
+static int check_goal(const scenario_t *s, scn_fail_t *e)
+{
+    int count = 0;
+    for (int c = 0; c < ROOM_GRID * ROOM_GRID; c++) {
+        double th[RLARM_JOINTS], p[RLARM_JOINTS + 1][2];
+        rl_event_t ev;
+        th[0] = s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (c / ROOM_GRID + 0.5) / ROOM_GRID;
+        th[1] = s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (c % ROOM_GRID + 0.5) / ROOM_GRID;
+        arm_points(s, th, p);
+        count += !arm_collides(s, th, &ev) && scn_dest_clear(s, p[RLARM_JOINTS]);
+    }
+    if (count >= ROOM_MIN)
+        return 0;
+    return scn_fail(e, SCN_F_GOALMARGIN, SCN_BIT(SCN_F_OBS),
+                    "only %d of %d configurations on a grid are collision-free with the tip "
+                    "%g m clear of every obstacle (allowed: at least %d)",
+                    count, ROOM_GRID * ROOM_GRID, s->goal_margin, ROOM_MIN);
+}
+#else
+static int check_goal(const scenario_t *s, scn_fail_t *e)
+{
+    (void)s;
+    (void)e;
+    return 0;
+}
+#endif
+
 int scn_check(const scenario_t *s, scn_fail_t *e)
 {
     if (check_ranges(s, e) != 0 || check_timing(s, e) != 0 || check_limits(s, e) != 0 ||
-        check_dest(s, e) != 0 || check_room(s, e) != 0)
+        check_dest(s, e) != 0 || check_room(s, e) != 0 || check_goal(s, e) != 0)
         return -1;
     return 0;
 }

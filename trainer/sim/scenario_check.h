@@ -28,6 +28,9 @@ typedef enum {
     SCN_F_CHECK,
     SCN_F_ARRIVE,
     SCN_F_OBS,
+#if RLARM_GOAL_INPUTS > 0
+    SCN_F_GOALMARGIN, /* goal builds only: the other builds' files and hashes stay as they were */
+#endif
     SCN_F_COUNT
 } scn_field_t;
 
@@ -61,6 +64,12 @@ int scn_in_range(scn_field_t f, double v);
 
 /* One obstacle: corners in range, non-empty, meeting the reachable disc. 0 or -1 (e). */
 int scn_check_obstacle(const scn_rect_t *r, scn_fail_t *e);
+
+#if RLARM_GOAL_INPUTS > 0
+/* 1 when point p (m) is at least s->goal_margin from every obstacle (the distance
+ * from a point to a closed rectangle): a destination the goal trainer may draw. */
+int scn_dest_clear(const scenario_t *s, const double p[2]);
+#endif
 
 /* The whole scenario, in the order ranges, timing, limits, destination, room. 0 or -1 (e). */
 int scn_check(const scenario_t *s, scn_fail_t *e);
