@@ -71,7 +71,7 @@ MAIN_O    := $(call obj,$(BUILD)/host,trainer/app/main.c)
 trainer_warn = $(if $(filter trainer/sim/%,$(1)),$(CORE_WARN),$(WARN))
 TEST_O    := $(call obj,$(BUILD)/host,$(TEST_SRC) tests/run_tests.c)
 
-.PHONY: all train check check-unit check-layers check-3link check-pin bench bench-host bench-lean clean deps-build deps-check
+.PHONY: all train check check-unit check-layers check-3link check-goal check-pin bench bench-host bench-lean clean deps-build deps-check
 all: $(BUILD)/rlarm
 
 deps-build:
@@ -203,6 +203,16 @@ check-3link: $(BUILD)/three_link $(BUILD)/three_link_arm
 	CK_FORK=no ./$(BUILD)/three_link
 	CK_FORK=no ./$(BUILD)/three_link_arm
 CHECK_EXTRA += check-3link
+
+# The goal trainer's tests (tests/goal/check_goal_train.c) on the objects of
+# build/rlarm-goal, and a resume that must give the tables of an unbroken run.
+$(BUILD)/goal_train: tests/goal/check_goal_train.c $(GOAL_O) Makefile | deps-check
+	$(CC) $(WARN) $(TEST_WARN) $(HOST_CFLAGS) $(GOAL_DEFS) $(INC) $$(pkg-config --cflags check) \
+	    $(filter %.c %.o,$^) -o $@ $$(pkg-config --libs check) -lm
+check-goal: $(BUILD)/goal_train $(BUILD)/rlarm-goal
+	CK_FORK=no ./$(BUILD)/goal_train
+	sh tests/goal/resume.sh ./$(BUILD)/rlarm-goal $(BUILD)/goal-resume
+CHECK_EXTRA += check-goal
 
 # The numbers of training, pinned: tables and log CRCs of three short runs
 # (tests/pinned.txt). A change that moves them must update the pins and say why.

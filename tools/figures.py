@@ -20,6 +20,12 @@ build/rlarm's (`rlarm scenario`, `rlarm cspace`, `rlarm summary --json`).
 and, over runs:
     learning_compare      Case 1 and Case 2 on the same axes (mean and min-max over seeds)
     tablesize             evaluation success rate against flash bytes (firmware study)
+and for a goal run (--goal RUN: build/rlarm-goal's preset goal, Section 9.2):
+    <run>_learning        its learning curve (each trial to its own drawn D)
+    <run>_goalmap         greedy success over the destination grid of its eval.csv, per
+                          destination over its reachable starts, with the obstacles
+    <run>_goaltraj        tip paths from one start (motion2) to GOAL_DESTS (eval --dest)
+    <run>_goaljump        a moving destination: D jumps at step GOAL_JUMP (eval --jump)
 Data files go to OUT/data/, one per figure, whitespace separated with a header comment.
 """
 
@@ -232,9 +238,11 @@ def surfaces(p, name, case, tables, scn, grid):
 
 
 # ---- workspace and traces ------------------------------------------------------------
-def scene(p, scn):
-    """A gnuplot include drawing the scenario: obstacles, wedge, destination, reach."""
-    g = p.path("scene.gp")
+def scene(p, scn, dests=None, fname="scene.gp"):
+    """A gnuplot include drawing the scenario: obstacles, wedge, destination, reach.
+    dests: [(x, y, label)] instead of the scenario's D (none: [])."""
+    g = p.path(fname)
+    dests = [scn.dest + ("D",)] if dests is None else dests
     colours = ("#e08080", "#8c8ce0", "#80c080", "#d0b060", "#60b0c0", "#c080c0", "#a0a0a0",
                "#b0c060")
     with open(g, "w") as fh:
@@ -251,10 +259,11 @@ def scene(p, scn):
         fh.write("set object 20 polygon from %s fc rgb '#c8c8c8' fs pattern 4 border lc rgb "
                  "'#808080' behind\n" % " to ".join("%g,%g" % q for q in pts))
         fh.write("set label 20 'joint-1 limit' at 0,-0.33 center front textcolor rgb '#606060'\n")
-        fh.write("set object 21 circle at %g,%g size %g fs empty border lc rgb '#000000' dt 2 "
-                 "lw 1.5 front\n" % (scn.dest + (scn.tol,)))
-        fh.write("set label 21 'D' at %g,%g left front font ',12'\n"
-                 % (scn.dest[0] + scn.tol + 0.01, scn.dest[1] + 0.01))
+        for k, (x, y, lab) in enumerate(dests):
+            fh.write("set object %d circle at %g,%g size %g fs empty border lc rgb '#000000' "
+                     "dt 2 lw 1.5 front\n" % (40 + k, x, y, scn.tol))
+            fh.write("set label %d '%s' at %g,%g left front font ',12'\n"
+                     % (40 + k, esc(lab), x + scn.tol + 0.01, y + 0.01))
         fh.write("set object 22 circle at 0,0 size %g fs empty border lc rgb '#c0c0c0' behind\n"
                  % sum(scn.links))
     return g
@@ -387,6 +396,11 @@ MAIN = (("learning_compare", "learning_compare"), ("{run}_learning", "learning")
         ("{run}_cspace", "cspace"), ("tablesize", "tablesize"))
 
 
+# The goal run's main figures (the first --goal run), for the README.
+GOAL_MAIN = (("{run}_learning", "goal_learning"), ("{run}_goalmap", "goal_map"),
+             ("{run}_goaltraj", "goal_traj"), ("{run}_goaljump", "goal_jump"))
+
+
 def motions(p, run, name, case, scn, paper):
     """The figures of every trace_<start>.csv of the run."""
     made = []
@@ -399,6 +413,119 @@ def motions(p, run, name, case, scn, paper):
         made += motion(p, run, name, case, start, rlarm_io.read_trace(os.path.join(run, f)),
                        scn, scene_gp, paper)
     return made
+
+
+# ---- the goal-conditioned controller (build/rlarm-goal) ---------------------------------
+# Destinations of the trajectory figure: between B and C (the issue's D), the
+# default D, and three around the workspace; all from the start motion2.
+GOAL_DESTS = ((0.38, 0.20), (-0.193, 0.395), (-0.30, 0.10), (0.20, -0.30), (-0.05, 0.25))
+GOAL_START = "motion2"
+GOAL_JUMP = 25
+
+
+def goal_eval(args, run, out, extra):
+    """build/rlarm-goal eval of RUN's tables into folder out; its eval.csv."""
+    os.makedirs(out, exist_ok=True)
+    rlarm_io.run_rlarm(args.rlarm_goal, ["eval", "--tables", os.path.join(run, "tables.bin"),
+                                         "--out", out] + extra
+                       + (["--scenario", args.scenario] if args.scenario else []))
+    return rlarm_io.read_eval(os.path.join(out, "eval.csv"))
+
+
+def goal_map(p, name, ev, scn):
+    """Success per grid destination over its reachable starts."""
+    grid = np.char.startswith(ev["start"], "d") & (ev["label"] == "reachable")
+    keys = sorted(set(zip(ev["dest_x"][grid].round(4), ev["dest_y"][grid].round(4))))
+    xs, ys, rate, n = [], [], [], []
+    for x, y in keys:
+        m = grid & (ev["dest_x"].round(4) == x) & (ev["dest_y"].round(4) == y)
+        xs.append(x)
+        ys.append(y)
+        n.append(int(m.sum()))
+        rate.append(float((ev["outcome"][m] == "success").mean()))
+    d = write_table(p.path("%s_goalmap.dat" % name), ("dest_x", "dest_y", "success", "starts"),
+                    (xs, ys, rate, n))
+    total = int(grid.sum())
+    succ = int((ev["outcome"][grid] == "success").sum())
+    return p.plot("goalmap", "%s_goalmap" % name, dat=d, scene=scene(p, scn, [], "scene_goal.gp"),
+                  half="%g" % 0.02,
+                  ttl="%s: greedy success per destination (0.04 m grid): %d of %d reachable "
+                      "pairs, %.1f%%"
+                      % (esc(name), succ, total, 100.0 * succ / max(total, 1)))
+
+
+def goal_traj(p, run, name, scn, args):
+    """Tip paths from one start to several destinations (eval --dest X,Y --trace)."""
+    tips = p.path("%s_goaltraj_tips.dat" % name)
+    dests = []
+    with open(tips, "w") as fh:
+        fh.write("# tip_x tip_y step: one block per destination (%s)\n"
+                 % "; ".join("(%g, %g)" % d for d in GOAL_DESTS))
+        for k, (x, y) in enumerate(GOAL_DESTS):
+            out = p.path("%s_goal_dest%d" % (name, k))
+            goal_eval(args, run, out, ["--dest", "%g,%g" % (x, y), "--trace", GOAL_START])
+            tr = rlarm_io.read_trace(os.path.join(out, "trace_%s.csv" % GOAL_START))
+            ev = rlarm_io.trace_outcome(tr)
+            dests.append((x, y, "D%d: %s, %d steps" % (k + 1, ev, len(tr["step"]) - 1)))
+            for i in range(len(tr["step"])):
+                fh.write("%.5f %.5f %d\n" % (tr["tip_x"][i], tr["tip_y"][i], i))
+            fh.write("\n\n")
+    arm = p.path("%s_goaltraj_arm.dat" % name)
+    with open(arm, "w") as fh:
+        fh.write("0 0\n%.5f %.5f\n%.5f %.5f\n" % (tr["elbow_x"][0], tr["elbow_y"][0],
+                                                 tr["tip_x"][0], tr["tip_y"][0]))
+    return p.plot("goaltraj", "%s_goaltraj" % name, tips=tips, arm=arm, n=str(len(GOAL_DESTS)),
+                  scene=scene(p, scn, dests, "scene_goaltraj.gp"),
+                  ttl="%s: one table, %d destinations from the start %s (greedy, eval --dest)"
+                      % (esc(name), len(GOAL_DESTS), GOAL_START))
+
+
+def goal_jump(p, run, name, scn, args):
+    """A moving destination: the first reachable pair of eval --jump whose arm reaches
+    the final D, its D jumping at least 0.3 m, drawn as a workspace motion."""
+    out = p.path("%s_goal_jump" % name)
+    ev = goal_eval(args, run, out, ["--jump", str(GOAL_JUMP)])
+    far = np.hypot(ev["dest_x"] - ev["first_x"], ev["dest_y"] - ev["first_y"]) >= 0.3
+    ok = np.nonzero((ev["label"] == "reachable") & (ev["outcome"] == "success") & far)[0]
+    if not ok.size:
+        print("figures: no pair of eval --jump %d reached its final D: %s_goaljump skipped"
+              % (GOAL_JUMP, name))
+        return []
+    i = int(ok[0])
+    start = str(ev["start"][i])
+    goal_eval(args, run, out, ["--jump", str(GOAL_JUMP), "--trace", start])
+    tr = rlarm_io.read_trace(os.path.join(out, "trace_%s.csv" % start))
+    dests = [(ev["first_x"][i], ev["first_y"][i], "D before step %d" % GOAL_JUMP),
+             (ev["dest_x"][i], ev["dest_y"][i], "D from step %d" % GOAL_JUMP)]
+    reached = sum(1 for k in range(len(ev["start"])) if ev["label"][k] == "reachable"
+                  and ev["outcome"][k] == "success")
+    ttl = ("%s, %s: the destination jumps at step %d; reached %d steps after the jump "
+           "(of the reachable pairs: %d of %d reach the final D)"
+           % (esc(name), start, GOAL_JUMP, len(tr["step"]) - 1 - GOAL_JUMP, reached,
+              int((ev["label"] == "reachable").sum())))
+    made = motion(p, run, name, "goal", start, tr, scn,
+                  scene(p, scn, dests, "scene_goaljump.gp"), None)
+    # motion() names its figures after the start: give the workspace one a stable name
+    src = made[0]
+    dst = os.path.join(p.out, "%s_goaljump.%s" % (name, p.fmt))
+    shutil.copyfile(src, dst)
+    p.made.append(dst)
+    print("figures: %s -> %s (%s)" % (src, dst, ttl))
+    return made + [dst]
+
+
+def draw_goal(p, run, scn, args):
+    name = os.path.basename(os.path.realpath(run).rstrip("/"))
+    made = [learning(p, run, name, "goal", rlarm_io.read_log(os.path.join(run, "log.csv")), None)]
+    ev_path = os.path.join(run, "eval.csv")
+    if os.path.exists(ev_path):
+        made.append(goal_map(p, name, rlarm_io.read_eval(ev_path), scn))
+    else:
+        print("figures: no %s (make train CASE=goal evaluates): %s_goalmap skipped"
+              % (ev_path, name))
+    made.append(goal_traj(p, run, name, scn, args))
+    made += goal_jump(p, run, name, scn, args)
+    return name, made
 
 
 def draw_run(p, run, scn, grid, args):
@@ -439,6 +566,10 @@ def main(argv=None):
     ap.add_argument("--rlarm", default=rlarm_io.RLARM, help="the trainer, asked for the "
                     "scenario, the cspace and the summaries (default build/rlarm)")
     ap.add_argument("--scenario", default=None, help="scenario file the runs used")
+    ap.add_argument("--goal", action="append", default=[], metavar="RUN",
+                    help="a goal run (build/rlarm-goal, preset goal; repeatable)")
+    ap.add_argument("--rlarm-goal", default=os.path.join(rlarm_io.ROOT, "build", "rlarm-goal"),
+                    help="the goal trainer, for the goal runs' evaluations")
     ap.add_argument("--format", choices=("png", "svg"), default="png")
     ap.add_argument("--gnuplot", default="gnuplot")
     ap.add_argument("--copy-main", metavar="DIR", help="copy the main figures of the last "
@@ -468,15 +599,21 @@ def main(argv=None):
             if os.path.realpath(run) not in seen:  # runs/last is also a named run
                 seen.add(os.path.realpath(run))
                 names.append(draw_run(p, run, scn, grid, args)[0])
+        goal_names = [draw_goal(p, run, scn, args)[0] for run in args.goal]
         if args.compare:
             compare(p, args.compare)
         tablesize(p, args.tablesize)
     except (rlarm_io.FormatError, rlarm_tables.TablesError) as e:
         raise SystemExit("figures: %s" % e)
-    if names:
+    if names or goal_names:
         with open(manifest, "w") as fh:
-            for pattern, stable in MAIN:
+            for pattern, stable in MAIN if names else ():
                 src = os.path.join(args.out, "%s.%s" % (pattern.format(run=names[0]), args.format))
+                if src in p.made:
+                    fh.write("%s %s.%s\n" % (src, stable, args.format))
+            for pattern, stable in GOAL_MAIN if goal_names else ():
+                src = os.path.join(args.out, "%s.%s" % (pattern.format(run=goal_names[0]),
+                                                       args.format))
                 if src in p.made:
                     fh.write("%s %s.%s\n" % (src, stable, args.format))
     print("figures: %d figures in %s" % (len(p.made), args.out))

@@ -4,7 +4,8 @@ Every reader checks the header and the type of every field and raises
 FormatError("FILE:LINE: ...") naming the column, so a changed format fails loudly.
 
     read_log(path)       OUT/log.csv, one row per training cycle
-    read_eval(path)      OUT/eval.csv, one row per evaluation start (three links: theta3)
+    read_eval(path)      OUT/eval.csv, one row per evaluation start (three links: theta3;
+                         build/rlarm-goal: each pair's destination)
     read_trace(path)     OUT/trace_<start>.csv, one row per control step (two links,
                          or three: build/rlarm3 adds theta3, theta3dot, tau3, wrist_x/y)
     read_cspace(path)    the CSV of `rlarm cspace` (i1,i2,theta1,theta2,label)
@@ -35,6 +36,9 @@ EVAL_COLUMNS = ("start", "theta1", "theta2", "label", "outcome", "steps", "arriv
 TRACE_COLUMNS = ("step", "t", "theta1", "theta1dot", "theta2", "theta2dot", "tau1", "tau2",
                  "V", "elbow_x", "elbow_y", "tip_x", "tip_y", "event")
 EVAL3_COLUMNS = EVAL_COLUMNS[:3] + ("theta3",) + EVAL_COLUMNS[3:]
+# build/rlarm-goal's: each (start, D) pair's destination, and with a jump the first one
+EVALG_COLUMNS = EVAL_COLUMNS[:3] + ("dest_x", "dest_y", "first_x", "first_y", "jump") + \
+    EVAL_COLUMNS[3:]
 TRACE3_COLUMNS = ("step", "t", "theta1", "theta1dot", "theta2", "theta2dot", "theta3",
                   "theta3dot", "tau1", "tau2", "tau3", "V", "elbow_x", "elbow_y", "wrist_x",
                   "wrist_y", "tip_x", "tip_y", "event")
@@ -57,6 +61,7 @@ _TRACE_TYPES = dict(step="i", t="f", theta1="f", theta1dot="f", theta2="f", thet
                     tau1="f", tau2="f", V="f", elbow_x="f", elbow_y="f", tip_x="f",
                     tip_y="f", event="s")
 _EVAL3_TYPES = dict(_EVAL_TYPES, theta3="f")
+_EVALG_TYPES = dict(_EVAL_TYPES, dest_x="f", dest_y="f", first_x="f", first_y="f", jump="i")
 _TRACE3_TYPES = dict(_TRACE_TYPES, theta3="f", theta3dot="f", tau3="f", wrist_x="f",
                      wrist_y="f")
 _CSPACE_TYPES = dict(i1="i", i2="i", theta1="f", theta2="f", label="i")
@@ -229,8 +234,9 @@ def read_log(path):
 def read_eval(path):
     """The evaluation: one row per start."""
     name = os.fspath(path)
-    d = read_csv(path, *_two_or_three(name, (EVAL_COLUMNS, _EVAL_TYPES),
-                                      (EVAL3_COLUMNS, _EVAL3_TYPES)))
+    cols = _two_or_three(name, (EVAL_COLUMNS, _EVAL_TYPES), (EVAL3_COLUMNS, _EVAL3_TYPES))
+    cols = _two_or_three(name, cols, (EVALG_COLUMNS, _EVALG_TYPES))
+    d = read_csv(path, *cols)
     _check_values(name, d, "label", EVAL_LABELS)
     _check_values(name, d, "outcome", OUTCOMES)
     return d

@@ -9,7 +9,8 @@
 #   make summary        the Markdown summary of every run under runs/ beside the paper
 #   make readme-figures the main figures copied into tools/readme/ (for the README)
 #   make check-py       the Python tools' tests (part of `make check`)
-#   make check-format   tools/tables_format{,3}.json are `rlarm{,3} tables-format` (part of `make check`)
+#   make check-format   tools/tables_format{,3,_goal}.json are `rlarm{,3,-goal} tables-format`
+#                       (part of `make check`)
 #
 # Variables: FIG_DIR (runs/figures), FIG_FORMAT (png|svg), FIG_SCENARIO (the scenario
 # file the runs used, if not the default), FIG_RUNS (more runs to draw, besides runs/last).
@@ -70,14 +71,16 @@ check-py: deps-check $(BUILD)/rlarm
 	RLARM=$(abspath $(BUILD)/rlarm) $(PYTHON) -m pytest -q -p no:cacheprovider tools/tests
 
 # The Python reader takes the tables layout from tools/tables_format.json (two joints)
-# and tools/tables_format3.json (three): each must be what its build's
+# and tools/tables_format3.json (three); tools/tables_format_goal.json is the goal
+# build's (two joints and two goal inputs): each must be what its build's
 # TBL_HEADER_FIELDS says (regenerate: build/rlarm tables-format > tools/tables_format.json,
-# build/rlarm3 tables-format > tools/tables_format3.json).
-check-format: $(BUILD)/rlarm $(BUILD)/rlarm3
-	@for b in rlarm:tables_format rlarm3:tables_format3; do \
+# build/rlarm3 tables-format > tools/tables_format3.json, build/rlarm-goal tables-format >
+# tools/tables_format_goal.json).
+check-format: $(BUILD)/rlarm $(BUILD)/rlarm3 $(BUILD)/rlarm-goal
+	@for b in rlarm:tables_format rlarm3:tables_format3 rlarm-goal:tables_format_goal; do \
 	    ./$(BUILD)/$${b%%:*} tables-format | cmp -s - tools/$${b#*:}.json || { \
 	        echo "check-format: tools/$${b#*:}.json is not \`$(BUILD)/$${b%%:*} tables-format\`: regenerate it" >&2; exit 1; }; \
 	done
-	@echo "check-format: tools/tables_format.json and tables_format3.json are the builds' layouts"
+	@echo "check-format: tools/tables_format.json, tables_format3.json and tables_format_goal.json are the builds' layouts"
 
 CHECK_EXTRA += check-py check-format

@@ -227,8 +227,9 @@ static int eval_run_all(const eval_opts_t *o)
             arm_model_name[meta->model], meta->layout.size,
             meta->layout.hashed ? " (hashed)" : "");
     if (goal_set)
-        fprintf(f, "%s: %d random (start, D) pairs%s\n", o->jump ? "moving destination" : "goal set",
-                set.n_pairs, o->jump ? ", D jumps to the pair's at step STEP" : "");
+        fprintf(f, "%s: %d random (start, D) pairs\n",
+                o->jump ? "moving destination (from the next pair's D)" : "goal set",
+                set.n_pairs);
     else if (o->dest_given)
         fprintf(f, "at destination (%g, %g)\n", o->dest[0], o->dest[1]);
     report_eval_text(f, &rep);

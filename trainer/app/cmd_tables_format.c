@@ -45,7 +45,12 @@ int cmd_tables_format(int argc, char **argv)
     for (int m = 0; m < ARM_MODEL_COUNT; m++)
         printf("%s\"%s\"", m ? ", " : "", arm_model_name[m]);
     /* the functions of a cell in order: RLARM_F_V, RLARM_F_MU(j), RLARM_F_SIGMA(j) */
-    printf("], \"joints\": %d, \"functions\": [\"V\"", RLARM_JOINTS);
+    printf("], \"joints\": %d, ", RLARM_JOINTS);
+#if RLARM_GOAL_INPUTS > 0
+    /* goal builds only: the two-joint file's JSON stays as it was */
+    printf("\"goal_inputs\": %d, ", RLARM_GOAL_INPUTS);
+#endif
+    fputs("\"functions\": [\"V\"", stdout);
     for (int j = 0; j < RLARM_JOINTS; j++)
         printf(", \"mu%d\"", j + 1);
     for (int j = 0; j < RLARM_JOINTS; j++)
