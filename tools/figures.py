@@ -593,9 +593,13 @@ def main(argv=None):
         scn = rlarm_io.scenario(args.rlarm, args.scenario)
         grid = rlarm_io.cspace(args.rlarm, args.scenario) + ("`rlarm cspace`",)
         names, seen = [], set()
+        seen.update(os.path.realpath(run) for run in args.goal)
         for run in args.run:
             if not os.path.exists(os.path.join(run, "log.csv")):
                 raise SystemExit("figures: %s has no log.csv (make train first)" % run)
+            if rlarm_io.run_goal(run) and os.path.realpath(run) not in seen:
+                args.goal.append(run)  # the last make train was CASE=goal
+                seen.add(os.path.realpath(run))
             if os.path.realpath(run) not in seen:  # runs/last is also a named run
                 seen.add(os.path.realpath(run))
                 names.append(draw_run(p, run, scn, grid, args)[0])

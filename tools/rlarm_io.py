@@ -124,10 +124,24 @@ def run_joints(run):
     return 2
 
 
+def run_goal(run):
+    """1 when RUN is a goal run (build/rlarm-goal): its eval.csv has each pair's
+    destination. Its tables have two more inputs, which rlarm_tables does not read."""
+    try:
+        with open(os.path.join(run, "eval.csv"), newline="") as fh:
+            return fh.readline().strip() == ",".join(EVALG_COLUMNS)
+    except OSError:
+        return False
+
+
 def summary(rlarm, run):
     """`rlarm summary --run RUN --json` as a dict (its keys: README, "Results"). A
-    three-link run's files are build/rlarm3's: the rlarm3 beside rlarm reads them."""
+    three-link run's files are build/rlarm3's: the rlarm3 beside rlarm reads them; a
+    goal run's build/rlarm-goal's."""
     rlarm = rlarm or RLARM
+    if run_goal(run):
+        return json.loads(run_rlarm(rlarm + "-goal", ["summary", "--run", os.fspath(run),
+                                                      "--json"]))
     if run_joints(run) == 3:
         rlarm += "3"
     return json.loads(run_rlarm(rlarm, ["summary", "--run", os.fspath(run), "--json"]))

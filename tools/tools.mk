@@ -5,7 +5,10 @@
 #                       figures 4-7) and runs/case2-s1 (Case 2, figures 8-21), training
 #                       either first if it is missing; the Case 1 / Case 2 overlay; the
 #                       three-link run runs/case2-3link-s1 (learning curve and workspace
-#                       motions; trained first if missing); the table-size study if it exists
+#                       motions; trained first if missing); the goal run runs/goal-s1
+#                       (learning curve, success over destinations, trajectories to several
+#                       destinations, a moving destination; trained first if missing); the
+#                       table-size study if it exists
 #   make summary        the Markdown summary of every run under runs/ beside the paper
 #   make readme-figures the main figures copied into tools/readme/ (for the README)
 #   make check-py       the Python tools' tests (part of `make check`)
@@ -30,13 +33,13 @@ deps-figures:
 
 # runs/last is recorded before the overlay's runs are trained, and pointed back at
 # the same run afterwards, so that "the last make train" stays the one you ran.
-figures: deps-figures $(BUILD)/rlarm
+figures: deps-figures $(BUILD)/rlarm $(BUILD)/rlarm-goal
 	@if [ ! -e runs/last/log.csv ]; then \
 	    echo "figures: no runs/last: running make train first"; \
 	    $(MAKE) --no-print-directory train || exit 1; \
 	fi; \
 	last=$$(readlink runs/last); \
-	for c in case1 case2 case2-3link; do \
+	for c in case1 case2 case2-3link goal; do \
 	    if [ ! -e runs/$$c-s1/tables.bin ]; then \
 	        echo "figures: no runs/$$c-s1 (the $$c figures; case1, case2: the overlay too): training it first, make train CASE=$$c SEED=1"; \
 	        $(MAKE) --no-print-directory train CASE=$$c SEED=1 || exit 1; \
@@ -47,7 +50,7 @@ figures: deps-figures $(BUILD)/rlarm
 	fi; \
 	compare=$$(for d in runs/case1-s* runs/case2-s*; do [ -f $$d/log.csv ] && echo $$d; done); \
 	$(PYTHON) tools/figures.py --run runs/last --run runs/case1-s1 --run runs/case2-s1 \
-	    --run runs/case2-3link-s1 $(foreach r,$(FIG_RUNS),--run $(r)) \
+	    --run runs/case2-3link-s1 $(foreach r,$(FIG_RUNS),--run $(r)) --goal runs/goal-s1 \
 	    --compare $$compare --tablesize $(FIG_TABLESIZE) --out $(FIG_DIR) \
 	    --format $(FIG_FORMAT) --rlarm $(BUILD)/rlarm $(if $(FIG_SCENARIO),--scenario $(FIG_SCENARIO))
 

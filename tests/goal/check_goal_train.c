@@ -91,20 +91,40 @@ END_TEST
 
 /* ---- 6-D tiles and the hash -------------------------------------------------------- */
 
-/* rlarm_cmac.h's hashed cell, written out here from its definition. */
-static uint32_t ref_cell(const cmac_layout_t *L, const float x[RLARM_INPUTS], uint32_t k)
+/* The elements of x in tiling k, from rlarm_cmac.h's definition. */
+static void ref_elements(const cmac_layout_t *L, const float x[RLARM_INPUTS], uint32_t k,
+                         uint32_t e[RLARM_INPUTS])
 {
-    uint32_t h = 2166136261u;
-    h = (h ^ k) * 16777619u;
     for (int i = 0; i < RLARM_INPUTS; i++) {
         const float u = (x[i] - L->lo[i]) * ((float)RLARM_CMAC_K / L->width[i]);
         const uint32_t top = L->q[i] * RLARM_CMAC_K - 1u;
         const uint32_t f = !(u >= 1.0f) ? 0u : u >= (float)top ? top : (uint32_t)u;
-        uint32_t e = (f + k) / RLARM_CMAC_K;
-        if (e > L->q[i] - 1u)
-            e = L->q[i] - 1u;
-        h = (h ^ e) * 16777619u;
+        e[i] = (f + k) / RLARM_CMAC_K;
+        if (e[i] > L->q[i] - 1u)
+            e[i] = L->q[i] - 1u;
     }
+}
+
+/* rlarm_cmac.h's cell of tiling k, written out here: direct (k prod(q) + sum of the
+ * elements times their strides) or the hash. */
+static uint32_t ref_cell(const cmac_layout_t *L, const float x[RLARM_INPUTS], uint32_t k)
+{
+    uint32_t e[RLARM_INPUTS];
+    ref_elements(L, x, k, e);
+    if (!L->hashed) {
+        uint32_t c = 0, stride = 1, cells = 1;
+        for (int i = 0; i < RLARM_INPUTS; i++)
+            cells *= L->q[i];
+        for (int i = 0; i < RLARM_INPUTS; i++) {
+            c += e[i] * stride;
+            stride *= L->q[i];
+        }
+        return k * cells + c;
+    }
+    uint32_t h = 2166136261u;
+    h = (h ^ k) * 16777619u;
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        h = (h ^ e[i]) * 16777619u;
     h ^= h >> 16;
     h *= 0x85ebca6bu;
     h ^= h >> 13;
@@ -113,30 +133,10 @@ static uint32_t ref_cell(const cmac_layout_t *L, const float x[RLARM_INPUTS], ui
     return h & (L->size - 1u);
 }
 
-START_TEST(test_goal_tiles)
+/* Random 6-D inputs: cmac_tiles against ref_cell; how many change their cells when
+ * goal input 2 moves by step (m). */
+static int tiles_match(const cmac_layout_t *L, const scenario_t *s, float step)
 {
-    scenario_t s;
-    preset_t p;
-    scn_default(&s);
-    ck_assert_int_eq(preset_get(PRESET_GOAL, &s, 0, &p), 0);
-    ck_assert_int_eq(preset_get("case2", &s, 0, &p), -1); /* no fixed-D preset here */
-    ck_assert_int_eq(preset_get(PRESET_GOAL, &s, 0, &p), 0);
-    const cmac_layout_t *L = &p.layout;
-    ck_assert_uint_eq(L->size, PRESET_GOAL_SIZE);
-    ck_assert_uint_eq(L->hashed, 1u);
-    ck_assert_uint_eq(L->q[4], 6u);
-    ck_assert_float_eq(L->width[5], 0.16f);
-    ck_assert_float_eq(L->lo[4], -0.48f);
-    /* another quantization keeps the joint inputs and the size */
-    preset_t p8 = p;
-    ck_assert_int_eq(preset_goal_inputs(&p8, GOAL_ENC_ABS, 8u), 0);
-    ck_assert_uint_eq(p8.layout.q[5], 8u);
-    ck_assert_float_eq(p8.layout.width[4], 0.12f);
-    ck_assert_uint_eq(p8.layout.q[0], 12u);
-    ck_assert_uint_eq(p8.layout.size, PRESET_GOAL_SIZE);
-    ck_assert_uint_eq(p8.goal.enc, GOAL_ENC_ABS);
-    ck_assert_int_eq(preset_goal_inputs(&p8, GOAL_ENC_ABS, 0u), -1);
-    ck_assert_int_eq(preset_goal_inputs(&p8, 7u, 6u), -1);
     prng_t g;
     prng_seed(&g, 5u, 2u);
     int moved = 0;
@@ -144,25 +144,62 @@ START_TEST(test_goal_tiles)
         float x[RLARM_INPUTS];
         uint32_t t[RLARM_CMAC_K], t2[RLARM_CMAC_K];
         for (int j = 0; j < 2; j++) {
-            x[2 * j] = (float)uniform(&g, s.th_min[j], s.th_max[j]);
+            x[2 * j] = (float)uniform(&g, s->th_min[j], s->th_max[j]);
             x[2 * j + 1] = (float)uniform(&g, -14.0, 14.0);
         }
         x[4] = (float)uniform(&g, -0.8, 0.8);
         x[5] = (float)uniform(&g, -0.8, 0.8);
         cmac_tiles(L, x, t);
-        for (uint32_t k = 0; k < RLARM_CMAC_K; k++)
+        for (uint32_t k = 0; k < RLARM_CMAC_K; k++) {
             ck_assert_uint_eq(t[k], ref_cell(L, x, k));
-        /* one goal element further: other cells (the goal inputs are hashed in) */
-        x[5] += 0.16f;
+            ck_assert_uint_lt(t[k], L->size);
+        }
+        x[5] += step;
         cmac_tiles(L, x, t2);
         int same = 1;
         for (int k = 0; k < RLARM_CMAC_K; k++)
             same &= t[k] == t2[k];
         moved += !same;
     }
-    /* errors saturated at either end (below -0.48 or above 0.32 m: 45% of the draws,
-     * seed 5: 2,912 moved of 5,000) may keep their cells */
-    ck_assert_int_gt(moved, 2500);
+    return moved;
+}
+
+START_TEST(test_goal_tiles)
+{
+    scenario_t s;
+    preset_t p;
+    scn_default(&s);
+    ck_assert_int_eq(preset_get("case2", &s, 0, &p), -1); /* no fixed-D preset here */
+    ck_assert_int_eq(preset_get(PRESET_GOAL, &s, 0, &p), 0);
+    /* the default: 3 x 0.32 m per goal input, direct: 4 x 12^2 x 6^2 x 3^2 cells */
+    const cmac_layout_t *L = &p.layout;
+    ck_assert_uint_eq(L->q[4], 3u);
+    ck_assert_float_eq(L->width[5], 0.32f);
+    ck_assert_float_eq(L->lo[4], -0.48f);
+    ck_assert_uint_eq(L->q[0], 12u);
+    ck_assert_uint_eq(L->size, 186624u);
+    ck_assert_uint_eq(L->hashed, 0u);
+    /* errors saturated at either end (below -0.48 or above 0.16 m: 61% of the draws)
+     * may keep their cells */
+    ck_assert_int_gt(tiles_match(L, &s, 0.32f), 1500);
+    /* 6 elements do not fit in 2^18 direct cells: hashed into them */
+    preset_t p6 = p;
+    ck_assert_int_eq(preset_goal_inputs(&p6, GOAL_ENC_ERROR, 6u, 0u), 0);
+    ck_assert_uint_eq(p6.layout.size, PRESET_GOAL_SIZE);
+    ck_assert_uint_eq(p6.layout.hashed, 1u);
+    ck_assert_float_eq(p6.layout.width[4], 0.16f);
+    ck_assert_int_gt(tiles_match(&p6.layout, &s, 0.16f), 2500);
+    /* another size and encoding keep the joint inputs */
+    ck_assert_int_eq(preset_goal_inputs(&p6, GOAL_ENC_ABS, 8u, 65536u), 0);
+    ck_assert_uint_eq(p6.layout.q[5], 8u);
+    ck_assert_float_eq(p6.layout.width[4], 0.12f);
+    ck_assert_uint_eq(p6.layout.q[2], 12u);
+    ck_assert_float_eq(p6.layout.width[1], 4.0f);
+    ck_assert_uint_eq(p6.layout.size, 65536u);
+    ck_assert_uint_eq(p6.goal.enc, GOAL_ENC_ABS);
+    ck_assert_int_eq(preset_goal_inputs(&p6, GOAL_ENC_ABS, 0u, 0u), -1);
+    ck_assert_int_eq(preset_goal_inputs(&p6, 7u, 6u, 0u), -1);
+    ck_assert_int_eq(preset_goal_inputs(&p6, GOAL_ENC_ERROR, 6u, 1000u), -1); /* not 2^n */
 }
 END_TEST
 
@@ -311,7 +348,7 @@ END_TEST
 
 /* ---- a short training run ----------------------------------------------------------- */
 
-static float w[PRESET_GOAL_SIZE * RLARM_FUNCS];
+static float w[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
 
 START_TEST(test_training_improves)
 {

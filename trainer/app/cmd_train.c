@@ -56,7 +56,8 @@ static const char *const presets[] = {PRESET_GOAL, NULL};
 #define PRESET_ABOUT                                                                        \
     "\nbuild/rlarm-goal (the destination as input, Section 9.2): --preset goal, each\n"      \
     "trial to a destination drawn from the free workspace (the scenario's goal_margin),\n"  \
-    "hashed into 262144 cells unless --size says otherwise."
+    "direct in 186624 cells (hashed into 262144 with more goal elements) unless --size\n" \
+    "says otherwise."
 #define CYCLES_DEFAULT PRESET_GOAL_CYCLES
 #define CYCLES_HELP "cycles of the whole run (default 600)"
 /* --goal-enc's names, indexed by GOAL_ENC_* */
@@ -110,7 +111,7 @@ static const cli_opt_t train_opts[] = {
     {"--goal-enc", CLI_ENUM, NULL, O(goal_enc), 0, 0, 0, goal_encs, NULL, 0,
      "goal inputs: the error D - tip, or the destination D (default error)"},
     {"--goal-q", CLI_UINT, "N", O(goal_q), 1, PRESET_GOAL_MAX_Q, 0, NULL, NULL, 0,
-     "elements per goal input over 0.96 m (default 6)"},
+     "elements per goal input over 0.96 m (default 3)"},
 #endif
 };
 #undef O
@@ -275,9 +276,9 @@ static int setup_new(run_t *r)
         return cli_error(CMD, "--size: %u must be a power of two (64..%u) for hashing",
                          (unsigned)r->o.size, RLARM_CMAC_CAPACITY);
 #if RLARM_GOAL_INPUTS > 0
-    if (preset_goal_inputs(&r->preset, (uint32_t)r->o.goal_enc, r->o.goal_q) != 0)
-        return cli_error(CMD, "--goal-q: %u elements (allowed: 1 to %u)", (unsigned)r->o.goal_q,
-                         PRESET_GOAL_MAX_Q);
+    if (preset_goal_inputs(&r->preset, (uint32_t)r->o.goal_enc, r->o.goal_q, r->o.size) != 0)
+        return cli_error(CMD, "--size: %u must be a power of two (64..%u) for hashing",
+                         (unsigned)r->o.size, RLARM_CMAC_CAPACITY);
 #endif
     learner_params_t *p = &r->preset.params;
     if (r->o.sigma_min > 0)

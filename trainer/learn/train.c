@@ -52,9 +52,6 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
         q[i] = PRESET_GOAL_Q;
         direct *= PRESET_GOAL_Q;
     }
-    /* 4 x 12^2 x 6^4 = 746,496 cells direct; hashed by default */
-    if (size == 0u)
-        size = PRESET_GOAL_SIZE;
     p->goal.enc = GOAL_ENC_ERROR;
     p->goal.link[0] = (float)ARM_L1;
     p->goal.link[1] = (float)ARM_L2;
@@ -68,24 +65,33 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
     strncpy(p->name, name, sizeof p->name - 1);
     learner_default_params(&p->params);
     p->params.mu_max = (float)s->torque_max;
+#if RLARM_GOAL_INPUTS > 0
+    return preset_goal_inputs(p, GOAL_ENC_ERROR, PRESET_GOAL_Q, size);
+#else
     return 0;
+#endif
 }
 
 #if RLARM_GOAL_INPUTS > 0
-int preset_goal_inputs(preset_t *p, uint32_t enc, uint32_t q)
+int preset_goal_inputs(preset_t *p, uint32_t enc, uint32_t q, uint32_t size)
 {
     cmac_layout_t *L = &p->layout;
     float lo[RLARM_INPUTS], width[RLARM_INPUTS];
     uint32_t qs[RLARM_INPUTS];
+    uint64_t direct = RLARM_CMAC_K;
     if ((enc != GOAL_ENC_ERROR && enc != GOAL_ENC_ABS) || q < 1u || q > PRESET_GOAL_MAX_Q)
         return -1;
     for (int i = 0; i < RLARM_INPUTS; i++) {
         const int g = i >= RLARM_STATE;
-        lo[i] = L->lo[i];
+        lo[i] = g ? PRESET_GOAL_LO : L->lo[i];
         width[i] = g ? PRESET_GOAL_SPAN / (float)q : L->width[i];
         qs[i] = g ? q : L->q[i];
+        direct *= qs[i];
     }
-    if (cmac_layout_init(L, lo, width, qs, L->size) != CMAC_OK)
+    /* direct when it fits in PRESET_GOAL_SIZE cells, else hashed into them */
+    if (size == 0u)
+        size = direct <= PRESET_GOAL_SIZE ? (uint32_t)direct : PRESET_GOAL_SIZE;
+    if (cmac_layout_init(L, lo, width, qs, size) != CMAC_OK)
         return -1;
     p->goal.enc = enc;
     return 0;

@@ -32,22 +32,26 @@ typedef struct {
 /* The goal preset (build/rlarm-goal, RLARM_GOAL_INPUTS = 2; Section 9.2): case2's
  * joint inputs and two goal inputs, the tip-to-destination error D - tip (GOAL_ENC_ERROR)
  * or D itself (GOAL_ENC_ABS), each in PRESET_GOAL_Q elements over PRESET_GOAL_SPAN m
- * from PRESET_GOAL_LO (6 x 0.16 m over [-0.48, 0.48]: the reachable disc's box;
- * larger errors saturate at the edge elements), hashed into PRESET_GOAL_SIZE cells
- * unless a size is given. Each trial draws its destination (trainer_random_dest).
- * Measured (README, "Any destination"): the error learns faster than the absolute D,
- * and 6 elements faster than 8 at the same 2^18 cells. */
+ * from PRESET_GOAL_LO (3 x 0.32 m over [-0.48, 0.48], the reachable disc's box; larger
+ * errors saturate at the edge elements). Without a size: direct when K prod(Q) fits in
+ * PRESET_GOAL_SIZE cells (3 elements: 4 x 12^2 x 6^2 x 3^2 = 186,624), else hashed into
+ * PRESET_GOAL_SIZE. Each trial draws its destination (trainer_random_dest).
+ * Measured (README, "Any destination"; seed 1, greedy success over the reachable goal
+ * pairs after 300 cycles): the error 3 elements 97.6%, 4 elements 96.0%, 6 86.8%,
+ * 8 55.2%, 2 83.4% (timeouts: too coarse to stop at D); the absolute D 91.4% (4) and
+ * 71.6% (6): the error learns faster. */
 #define PRESET_GOAL "goal"
 #define PRESET_GOAL_SIZE 262144u
 #define PRESET_GOAL_LO (-0.48f)
 #define PRESET_GOAL_SPAN 0.96f
-#define PRESET_GOAL_Q 6u
+#define PRESET_GOAL_Q 3u
 #define PRESET_GOAL_MAX_Q 64u /* the most elements --goal-q allows */
 #define PRESET_GOAL_CYCLES 600u /* train's default cycles in the goal build */
 
 /* Fill p with preset `name` (case1: positions 1.0 rad x Q 6; case2: 0.5 rad x Q 12;
  * velocities 4 rad/s x Q 6 from -12 rad/s; positions from the lower joint limits of s).
- * size = 0 keeps the direct size K*prod(Q) (case2-3link: PRESET_3LINK_SIZE); another
+ * size = 0 keeps the direct size K*prod(Q) (case2-3link: PRESET_3LINK_SIZE; goal: the
+ * rule above); another
  * power of two hashes into it. 0, or -1 when the name or size is not allowed or the
  * preset is for another build than this one (case1, case2: 2 joints; case2-3link: 3;
  * goal: the goal build, and the only preset there). */
@@ -55,8 +59,9 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
 
 #if RLARM_GOAL_INPUTS > 0
 /* The goal preset's encoding (GOAL_ENC_*) and elements per goal input (1 to
- * PRESET_GOAL_MAX_Q, each PRESET_GOAL_SPAN / q wide), keeping p's size. 0, or -1. */
-int preset_goal_inputs(preset_t *p, uint32_t enc, uint32_t q);
+ * PRESET_GOAL_MAX_Q, each PRESET_GOAL_SPAN / q wide) on p's joint inputs, in size
+ * cells (0: the preset's rule above). 0, or -1 (a bad value or size). */
+int preset_goal_inputs(preset_t *p, uint32_t enc, uint32_t q, uint32_t size);
 #endif
 
 /* Outcome counts of some trials. */
