@@ -47,7 +47,8 @@ from summary import run_case  # noqa: E402
 GP = os.path.join(HERE, "gnuplot")
 SURF_RATE = 0.5       # th1dot = th2dot for the surfaces, rad/s (Section 8.3)
 CASE_TITLE = {"case1": "Case 1 (0.25 rad)", "case2": "Case 2 (0.125 rad)",
-              "case2-3link": "three links, Case 2 per joint (0.125 rad), hashed"}
+              "case2-3link": "three links, Case 2 per joint (0.125 rad), hashed",
+              "goal": "any destination (the error D - tip as input), each trial to a drawn D"}
 OUTCOME_STYLE = ("success", "collision", "timeout")
 # The paper's figure each of ours stands for, by (figure, case); the motions are
 # Case 2's (Section 8.4).

@@ -157,7 +157,7 @@ static int run_traced(const char *out, const scenario_t *scn, const eval_start_t
 static void jump_text(FILE *f, const eval_start_t *st, const eval_result_t *res, int n, int jump,
                       double dt)
 {
-    int reached = 0, reach_n = 0;
+    int reached = 0, reach_n = 0, before = 0;
     double after = 0.0;
     for (int i = 0; i < n; i++) {
         if (st[i].label != CS_REACHABLE)
@@ -166,12 +166,14 @@ static void jump_text(FILE *f, const eval_start_t *st, const eval_result_t *res,
         if (res[i].outcome == RL_EV_SUCCESS) {
             reached++;
             after += res[i].steps - jump;
+        } else if (res[i].outcome != RL_EV_NONE && res[i].steps <= jump) {
+            before++; /* a collision while the first D held */
         }
     }
     fprintf(f, "after the jump at step %d: %d of %d reachable pairs reach the final D, "
-               "mean %.1f steps (%.2f s) after the jump\n",
+               "mean %.1f steps (%.2f s) after the jump; %d collided before the jump\n",
             jump, reached, reach_n, reached ? after / reached : 0.0,
-            reached ? after / reached * dt : 0.0);
+            reached ? after / reached * dt : 0.0, before);
 }
 
 /* Everything after the options and the lock: load, evaluate, write DIR's files
