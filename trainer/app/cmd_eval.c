@@ -183,6 +183,8 @@ static int eval_run_all(const eval_opts_t *o)
     const char *out = o->out, *trace = o->trace;
     if (o->dest_given && o->jump)
         return cli_error(CMD, "--jump: not with --dest (the jumps are the goal set's)");
+    if (RLARM_GOAL_INPUTS > 0 && !o->dest_given && o->n_random)
+        return cli_error(CMD, "--random: the goal set is fixed (allowed: with --dest only)");
     if (evalset_open_task(&set, CMD, o->tables, o->scenario, (int)o->n_random,
                           (unsigned long)o->seed, o->dest_given ? o->dest : NULL,
                           (int)o->jump) != 0)

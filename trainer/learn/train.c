@@ -18,13 +18,13 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
 {
     float pos_width;
     uint32_t pos_q, joints = 2u;
-    const int goal = strcmp(name, PRESET_GOAL) == 0;
-    if (goal != (RLARM_GOAL_INPUTS > 0))
-        return -1; /* the goal build has the goal preset only */
-    if (strcmp(name, "case1") == 0) {
+    /* the goal build has the goal preset only (Case 2's joint inputs), the others not it */
+    const int case2 = RLARM_GOAL_INPUTS > 0 ? strcmp(name, PRESET_GOAL) == 0
+                                            : strcmp(name, "case2") == 0;
+    if (RLARM_GOAL_INPUTS == 0 && strcmp(name, "case1") == 0) {
         pos_width = 1.0f; /* resolution 0.25 rad */
         pos_q = 6u;
-    } else if (strcmp(name, "case2") == 0 || strcmp(name, PRESET_3LINK) == 0 || goal) {
+    } else if (case2 || (RLARM_GOAL_INPUTS == 0 && strcmp(name, PRESET_3LINK) == 0)) {
         pos_width = 0.5f; /* resolution 0.125 rad */
         pos_q = 12u;
         joints = strcmp(name, PRESET_3LINK) == 0 ? 3u : 2u;
