@@ -209,9 +209,9 @@ CHECK_EXTRA += check-3link
 $(BUILD)/goal_train: tests/goal/check_goal_train.c $(GOAL_O) Makefile | deps-check
 	$(CC) $(WARN) $(TEST_WARN) $(HOST_CFLAGS) $(GOAL_DEFS) $(INC) $$(pkg-config --cflags check) \
 	    $(filter %.c %.o,$^) -o $@ $$(pkg-config --libs check) -lm
-check-goal: $(BUILD)/goal_train $(BUILD)/rlarm-goal
+check-goal: $(BUILD)/goal_train $(BUILD)/rlarm-goal $(BUILD)/rlarm
 	CK_FORK=no ./$(BUILD)/goal_train
-	sh tests/goal/resume.sh ./$(BUILD)/rlarm-goal $(BUILD)/goal-resume
+	sh tests/goal/resume.sh ./$(BUILD)/rlarm-goal ./$(BUILD)/rlarm $(BUILD)/goal-resume
 CHECK_EXTRA += check-goal
 
 # The numbers of training, pinned: tables and log CRCs of three short runs

@@ -367,6 +367,35 @@ static const char *weight_fault(const learner_params_t *p, int f, float v)
     return NULL;
 }
 
+/* Header bytes of the two-joint build with goal inputs (RLARM_GOAL_INPUTS = 2) and
+ * without: the goal build's header has lo, width and q for two more inputs and
+ * TBL_GOAL_FIELDS (goal_enc, goal_link[2]). */
+#define TBL_GOAL_EXTRA (2 * (4 + 4 + 4) + 4 + 4 * 2)
+
+/* 1 when b (its CRC checked) is a two-joint file of the other goal build: its joints
+ * and size, which stand before the per-input fields in both, fit the other build's
+ * header length and not this one's. The header would be misread from the first
+ * per-input field on, so this is told before it is read. */
+static int other_build(const buf_t *b)
+{
+    if (RLARM_JOINTS != 2 || b->cap < 36)
+        return 0;
+    buf_t r = *b;
+    r.n = 16;
+    const uint32_t joints = get_u32(&r);
+    r.n = 28;
+    const uint64_t cells = get_u32(&r);
+    const size_t other = RLARM_GOAL_INPUTS > 0 ? TBL_HEADER_BYTES - TBL_GOAL_EXTRA
+                                               : TBL_HEADER_BYTES + TBL_GOAL_EXTRA;
+    const uint64_t wb = 4u * RLARM_FUNCS * cells;
+    for (uint32_t kind = TBL_KIND_TABLES; kind <= TBL_KIND_CHECKPOINT; kind++) {
+        const uint64_t tail = wb + run_bytes(kind) + 4u;
+        if (joints == 2u && b->cap == other + tail && b->cap != header_bytes() + tail)
+            return 1;
+    }
+    return 0;
+}
+
 int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, float *w,
               size_t cap, char *err, size_t errlen)
 {
@@ -390,6 +419,12 @@ int tbl_parse(const void *data, size_t len, const char *name, tbl_meta_t *meta, 
             return fail(err, errlen, TBL_E_FORMAT, name, "not an rlarm tables file (bad magic)");
         return fail(err, errlen, TBL_E_CRC, name, "CRC-32 mismatch: truncated or corrupted");
     }
+    if (other_build(&b))
+        return fail(err, errlen, TBL_E_LAYOUT, name,
+                    RLARM_GOAL_INPUTS > 0 ? "a tables file without goal inputs (build/rlarm's); "
+                                            "this build (build/rlarm-goal) needs goal tables"
+                                          : "a tables file with goal inputs (build/rlarm-goal's); "
+                                            "this build has none");
     const int hrc = parse_header(&b, &m, name, err, errlen);
     if (hrc != 0)
         return hrc;
