@@ -18,9 +18,11 @@
  * A state visited twice within the queue is updated twice: accumulating traces.
  *
  * Bounds (not in the paper; PAPER-NOTES: implemented literally the actor diverges).
- * After each update every mu weight is clipped to [-mu_max/K, +mu_max/K] and every
- * sigma weight to [sigma_min/K, sigma_max/K], so that mu(x) stays inside the torque
- * range and sigma(x) inside [sigma_min, sigma_max] for every x, visited or not.
+ * After each update every mu_j weight is clipped to [-mu_max_j/K, +mu_max_j/K] and
+ * every sigma_j weight to [sigma_min_j/K, sigma_max_j/K], so that mu_j(x) stays inside
+ * joint j's torque range and sigma_j(x) inside [sigma_min_j, sigma_max_j] for every x,
+ * visited or not. Each joint has its own bounds, start sigma and actor step: an arm
+ * whose joints have different torque limits gets them in each joint's own scale.
  * Setting mu_max = +inf, sigma_min = -inf, sigma_max = +inf gives the literal paper.
  */
 #ifndef RLARM_LEARNER_H
@@ -33,23 +35,23 @@
 /* Learning constants; learner_default_params gives Section 8.1's and our bounds. */
 typedef struct {
     float alpha;        /* critic step on V's output (eq. 6); paper 0.1 */
-    float beta;         /* actor step on mu and sigma (eq. 10); paper 0.1 */
-    float lambda;       /* trace decay; paper 0.5 */
-    float gamma;        /* discount (eq. 5); paper 0.95 */
-    float sigma_init;   /* initial sigma(x), Nm; paper 10 */
-    float sigma_min;    /* lower bound of sigma(x), Nm (ours) */
-    float sigma_max;    /* upper bound of sigma(x), Nm (ours) */
-    float mu_max;       /* bound of |mu(x)|, Nm: the torque limit (ours) */
+    float beta[RLARM_JOINTS];       /* actor step on mu_j and sigma_j (eq. 10); paper 0.1 */
+    float lambda;                   /* trace decay; paper 0.5 */
+    float gamma;                    /* discount (eq. 5); paper 0.95 */
+    float sigma_init[RLARM_JOINTS]; /* initial sigma_j(x), Nm; paper 10 */
+    float sigma_min[RLARM_JOINTS];  /* lower bound of sigma_j(x), Nm (ours) */
+    float sigma_max[RLARM_JOINTS];  /* upper bound of sigma_j(x), Nm (ours) */
+    float mu_max[RLARM_JOINTS];     /* bound of |mu_j(x)|, Nm: joint j's torque limit (ours) */
     uint32_t queue_len; /* visits the traces reach, 1..RLARM_QUEUE_MAX; paper 5 */
 } learner_params_t;
 
 /* Status codes of learner_params_check. */
 #define LEARNER_OK 0
-#define LEARNER_E_RATE (-1)   /* alpha or beta not in [0, 1] */
+#define LEARNER_E_RATE (-1)   /* alpha or a beta not in [0, 1] */
 #define LEARNER_E_LAMBDA (-2) /* lambda not in [0, 1] */
 #define LEARNER_E_GAMMA (-3)  /* gamma not in [0, 1] */
-#define LEARNER_E_SIGMA (-4)  /* not sigma_min <= sigma_init <= sigma_max, or sigma_min <= 0 when finite bounds are used */
-#define LEARNER_E_MU (-5)     /* mu_max not > 0 */
+#define LEARNER_E_SIGMA (-4)  /* a joint not sigma_min <= sigma_init <= sigma_max, or sigma_min <= 0 when finite */
+#define LEARNER_E_MU (-5)     /* a mu_max not > 0 */
 #define LEARNER_E_QUEUE (-6)  /* queue_len not in 1..RLARM_QUEUE_MAX */
 
 /* One queued visit. */
@@ -67,19 +69,20 @@ typedef struct {
     uint32_t head;                           /* slot of the newest visit */
     uint32_t count;                          /* visits held, <= p.queue_len */
     float decay[RLARM_QUEUE_MAX];            /* lambda^j for the visit j steps back */
-    float mu_lo, mu_hi;                      /* per-weight bounds of mu, Nm / K */
-    float sigma_lo, sigma_hi;                /* per-weight bounds of sigma, Nm / K */
+    float lo[2 * RLARM_JOINTS];              /* per-weight lower bounds of mu_j, then sigma_j, Nm / K */
+    float hi[2 * RLARM_JOINTS];              /* per-weight upper bounds, the same lanes */
 } learner_t;
 
 /* alpha = beta = 0.1, lambda = 0.5, gamma = 0.95, sigma_init = 10, queue 5
- * (Section 8.1); sigma in [0.5, 10] Nm and |mu| <= 20 Nm (ours, measured in README). */
+ * (Section 8.1); sigma in [0.5, 10] Nm and |mu| <= 20 Nm (ours, measured in README);
+ * the same for every joint. */
 void learner_default_params(learner_params_t *p);
 
 /* LEARNER_OK, or the LEARNER_E_* code of the first field out of range. */
 int learner_params_check(const learner_params_t *p);
 
 /* Attach the table w of `size` cells. With init != 0 also set the Section 8.1
- * start values: V = mu = 0, sigma = sigma_init (each weight sigma_init / K).
+ * start values: V = mu = 0, sigma_j = sigma_init_j (each weight sigma_init_j / K).
  * Returns learner_params_check(p); nothing is touched on error. */
 int learner_init(learner_t *l, const learner_params_t *p, float *w, uint32_t size, int init);
 

@@ -24,8 +24,8 @@ static void teardown(void)
         for (int f = 0; f < RLARM_FUNCS; f++)
             ck_assert_float_finite(w[c * RLARM_FUNCS + f]);
         for (int j = 0; j < RLARM_JOINTS; j++) {
-            ck_assert_float_le(fabsf(w[c * RLARM_FUNCS + RLARM_F_MU(j)]), l.mu_hi);
-            ck_assert_float_ge(w[c * RLARM_FUNCS + RLARM_F_SIGMA(j)], l.sigma_lo);
+            ck_assert_float_le(fabsf(w[c * RLARM_FUNCS + RLARM_F_MU(j)]), l.hi[j]);
+            ck_assert_float_ge(w[c * RLARM_FUNCS + RLARM_F_SIGMA(j)], l.lo[RLARM_JOINTS + j]);
         }
     }
 }
@@ -127,10 +127,56 @@ START_TEST(bounds_hold)
         learner_update(&l, t, e, 1e4f);
     float out[RLARM_FUNCS];
     cmac_read(w, t, out);
-    ck_assert_float_eq_tol(out[RLARM_F_MU(0)], p.mu_max, 1e-4f);
-    ck_assert_float_eq_tol(out[RLARM_F_MU(1)], -p.mu_max, 1e-4f);
-    ck_assert_float_eq_tol(out[RLARM_F_SIGMA(0)], p.sigma_max, 1e-4f);
-    ck_assert_float_eq_tol(out[RLARM_F_SIGMA(1)], p.sigma_min, 1e-4f);
+    ck_assert_float_eq_tol(out[RLARM_F_MU(0)], 20.0f, 1e-4f);
+    ck_assert_float_eq_tol(out[RLARM_F_MU(1)], -20.0f, 1e-4f);
+    ck_assert_float_eq_tol(out[RLARM_F_SIGMA(0)], 10.0f, 1e-4f);
+    ck_assert_float_eq_tol(out[RLARM_F_SIGMA(1)], 0.5f, 1e-4f);
+}
+END_TEST
+
+/* Each joint has its own bounds, start sigma and step: joint 1 here has the
+ * three-link elbow's 5 Nm scale (a quarter of joint 0's), worked out by hand. */
+START_TEST(per_joint_bounds)
+{
+    learner_params_t b = p;
+    b.mu_max[1] = 5.0f;
+    b.sigma_min[1] = 0.125f;
+    b.sigma_max[1] = 2.5f;
+    b.sigma_init[1] = 2.0f;
+    b.beta[1] = 0.025f;
+    ck_assert_int_eq(learner_init(&l, &b, w, CELLS, 1), LEARNER_OK);
+    const uint32_t t[RLARM_CMAC_K] = {1, 2, 3, 4};
+    float out[RLARM_FUNCS];
+    cmac_read(w, t, out);
+    ck_assert_float_eq(out[RLARM_F_SIGMA(0)], 10.0f); /* 4 x 2.5 */
+    ck_assert_float_eq(out[RLARM_F_SIGMA(1)], 2.0f);  /* 4 x 0.5 */
+    /* one small step: weight += beta_j * eps * e / K, below every bound */
+    const float e[2 * RLARM_JOINTS] = {4.0f, 4.0f, -4.0f, -4.0f};
+    learner_update(&l, t, e, 1.0f);
+    ck_assert_float_eq_tol(w[1 * RLARM_FUNCS + RLARM_F_MU(0)], 0.1f, 1e-7f);
+    ck_assert_float_eq_tol(w[1 * RLARM_FUNCS + RLARM_F_MU(1)], 0.025f, 1e-7f);
+    ck_assert_float_eq_tol(w[1 * RLARM_FUNCS + RLARM_F_SIGMA(0)], 2.4f, 1e-6f);
+    ck_assert_float_eq_tol(w[1 * RLARM_FUNCS + RLARM_F_SIGMA(1)], 0.475f, 1e-7f);
+    /* huge steps up: each weight stops at its own joint's bound / K (a fresh
+     * queue: the small step's visit would pull sigma back down) */
+    learner_reset(&l);
+    const float up[2 * RLARM_JOINTS] = {1e3f, 1e3f, 1e3f, 1e3f};
+    for (int i = 0; i < 3; i++)
+        learner_update(&l, t, up, 1e4f);
+    ck_assert_float_eq(w[2 * RLARM_FUNCS + RLARM_F_MU(0)], 5.0f);     /* 20 / 4 */
+    ck_assert_float_eq(w[2 * RLARM_FUNCS + RLARM_F_MU(1)], 1.25f);    /* 5 / 4 */
+    ck_assert_float_eq(w[2 * RLARM_FUNCS + RLARM_F_SIGMA(0)], 2.5f);  /* 10 / 4 */
+    ck_assert_float_eq(w[2 * RLARM_FUNCS + RLARM_F_SIGMA(1)], 0.625f); /* 2.5 / 4 */
+    /* and down */
+    learner_reset(&l);
+    const float down[2 * RLARM_JOINTS] = {-1e3f, -1e3f, -1e3f, -1e3f};
+    for (int i = 0; i < 3; i++)
+        learner_update(&l, t, down, 1e4f);
+    cmac_read(w, t, out);
+    ck_assert_float_eq(out[RLARM_F_MU(0)], -20.0f);
+    ck_assert_float_eq(out[RLARM_F_MU(1)], -5.0f);
+    ck_assert_float_eq(out[RLARM_F_SIGMA(0)], 0.5f);
+    ck_assert_float_eq(out[RLARM_F_SIGMA(1)], 0.125f);
 }
 END_TEST
 
@@ -143,15 +189,30 @@ START_TEST(params_checked)
     b.queue_len = 0;
     ck_assert_int_eq(learner_params_check(&b), LEARNER_E_QUEUE);
     b = p;
-    b.sigma_min = 20.0f;
+    b.sigma_min[0] = 20.0f;
+    ck_assert_int_eq(learner_params_check(&b), LEARNER_E_SIGMA);
+    b = p;
+    b.sigma_init[1] = 0.25f; /* below joint 1's sigma_min only */
+    ck_assert_int_eq(learner_params_check(&b), LEARNER_E_SIGMA);
+    b = p;
+    b.sigma_min[1] = 0.0f;
     ck_assert_int_eq(learner_params_check(&b), LEARNER_E_SIGMA);
     b = p;
     b.alpha = NAN;
     ck_assert_int_eq(learner_params_check(&b), LEARNER_E_RATE);
     b = p;
-    b.mu_max = INFINITY;
-    b.sigma_min = -INFINITY;
-    b.sigma_max = INFINITY;
+    b.beta[1] = 1.5f;
+    ck_assert_int_eq(learner_params_check(&b), LEARNER_E_RATE);
+    b = p;
+    b.mu_max[1] = 0.0f;
+    ck_assert_int_eq(learner_params_check(&b), LEARNER_E_MU);
+    ck_assert_int_eq(learner_init(&l, &b, w, CELLS, 0), LEARNER_E_MU);
+    b = p;
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        b.mu_max[j] = INFINITY;
+        b.sigma_min[j] = -INFINITY;
+        b.sigma_max[j] = INFINITY;
+    }
     ck_assert_int_eq(learner_params_check(&b), LEARNER_OK); /* the literal paper */
 }
 END_TEST
@@ -195,6 +256,7 @@ Suite *learner_suite(void)
     tcase_add_test(c, trace_decay);
     tcase_add_test(c, accumulating_trace);
     tcase_add_test(c, bounds_hold);
+    tcase_add_test(c, per_joint_bounds);
     tcase_add_test(c, params_checked);
     tcase_add_test(c, act_samples_gaussian);
     suite_add_tcase(s, c);

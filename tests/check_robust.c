@@ -360,6 +360,33 @@ START_TEST(weights_beyond_bounds)
 }
 END_TEST
 
+/* A two-joint file holds one value of each per-joint learning constant for both
+ * joints (tables.h): constants that differ between the joints are refused, for
+ * each of the five, and the previous file stays as it was. */
+START_TEST(two_joint_constants_differ)
+{
+    char path[128], err[256];
+    tbl_meta_t m;
+    snprintf(path, sizeof path, "%s/small.bin", dir);
+    spit(path, good, good_n);
+    ck_assert_int_eq(tbl_load(path, &m, out_w, CAP, err, sizeof err), 0);
+    for (int c = 0; c < 5; c++) {
+        tbl_meta_t b = m;
+        learner_params_t *p = &b.params;
+        float *v = c == 0 ? p->beta : c == 1 ? p->sigma_init : c == 2 ? p->sigma_min
+                 : c == 3 ? p->sigma_max : p->mu_max;
+        v[1] = nextafterf(v[0], 0.0f);
+        ck_assert_int_eq(tbl_save(path, &b, out_w, err, sizeof err), TBL_E_VALUE);
+        ck_assert_ptr_nonnull(strstr(err, "differ"));
+    }
+    ck_assert_uint_eq(slurp(path, work, sizeof work), good_n);
+    ck_assert_mem_eq(work, good, good_n);
+    ck_assert_int_eq(tbl_save(path, &m, out_w, err, sizeof err), 0); /* equal: written */
+    ck_assert_uint_eq(slurp(path, work, sizeof work), good_n);
+    ck_assert_mem_eq(work, good, good_n);
+}
+END_TEST
+
 START_TEST(not_a_tables_file)
 {
     char path[128], err[512];
@@ -993,6 +1020,7 @@ Suite *robust_suite(void)
     tcase_add_test(t, non_finite_values);
     tcase_add_test(t, not_a_tables_file);
     tcase_add_test(t, weights_beyond_bounds);
+    tcase_add_test(t, two_joint_constants_differ);
     suite_add_tcase(s, t);
     TCase *c = tcase_create("cli");
     tcase_add_checked_fixture(c, setup, teardown);

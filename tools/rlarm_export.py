@@ -38,7 +38,7 @@ import zlib
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rlarm_tables import Tables, TablesError, func_names  # noqa: E402
+from rlarm_tables import Tables, TablesError, func_names, per_joint  # noqa: E402
 
 TOOL_VERSION = "1.0"
 CTRL_TABLES_VERSION = 2
@@ -121,9 +121,9 @@ def generate(t, source, fmt, funcs, guard="RLARM_TABLES_GEN_H"):
     w(" * Source: %s (CRC-32 0x%08x), %s" % (source, t.crc, t.describe().split(": ", 1)[1]))
     w(" * Training run: preset %s, seed %d, %d cycles, %s model, dt %g s, torque_max %g Nm,"
       % (t.preset, t.seed, t.cycles, t.model, t.dt, t.torque_max))
-    w(" *   alpha %g beta %g lambda %g gamma %g sigma_init %g sigma in [%g, %g] |mu| <= %g queue %d,"
-      % (t.alpha, t.beta, t.lambda_, t.gamma, t.sigma_init, t.sigma_min, t.sigma_max, t.mu_max,
-         t.queue_len))
+    w(" *   alpha %g beta %s lambda %g gamma %g sigma_init %s sigma in [%s, %s] |mu| <= %s queue %d,"
+      % (t.alpha, per_joint(t.beta), t.lambda_, t.gamma, per_joint(t.sigma_init),
+         per_joint(t.sigma_min), per_joint(t.sigma_max), per_joint(t.mu_max), t.queue_len))
     w(" *   scenario hash 0x%08x." % t.scenario_hash)
     w(" * Format: %s; functions: %s." % ("float32" if fmt == "f32" else "int16 with a per-table scale",
                                         ", ".join(funcs)))

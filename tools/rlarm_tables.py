@@ -122,9 +122,9 @@ class Tables:
                               % (name, h["magic"], MAGIC))
         version, kind, joints, K, F, size, hashed = (h[k] for k in (
             "version", "kind", "joints", "k", "funcs", "size", "hashed"))
-        if version != VERSION:
-            raise TablesError("%s: format version %d, this reader knows version %d"
-                              % (name, version, VERSION))
+        if version != fmt["version"]:
+            raise TablesError("%s: format version %d, this reader knows version %d for %d joints"
+                              % (name, version, fmt["version"], joints))
         if kind not in KINDS:
             raise TablesError("%s: kind %d is not 0 (tables) or 1 (checkpoint)" % (name, kind))
         if F != 1 + 2 * joints:
@@ -271,6 +271,12 @@ def write_tables(path_or_none, *, K, lo, width, q, size, weights, kind=0,
     return bytes(b)
 
 
+def per_joint(v):
+    """A learning constant as text: "%g", or "%g/%g/..." joint by joint (files of more
+    than two joints hold beta, sigma_init, sigma_min, sigma_max and mu_max per joint)."""
+    return "/".join("%g" % x for x in np.atleast_1d(v))
+
+
 def main(argv=None):
     import argparse
     ap = argparse.ArgumentParser(description="Check a tables file and print its meta data; "
@@ -283,8 +289,9 @@ def main(argv=None):
     except TablesError as e:
         raise SystemExit("rlarm_tables: %s" % e)
     print(t.describe())
-    print("alpha %g beta %g lambda %g gamma %g sigma in [%g, %g] |mu| <= %g, crc 0x%08x"
-          % (t.alpha, t.beta, t.lambda_, t.gamma, t.sigma_min, t.sigma_max, t.mu_max, t.crc))
+    print("alpha %g beta %s lambda %g gamma %g sigma in [%s, %s] |mu| <= %s, crc 0x%08x"
+          % (t.alpha, per_joint(t.beta), t.lambda_, t.gamma, per_joint(t.sigma_min),
+             per_joint(t.sigma_max), per_joint(t.mu_max), t.crc))
     for s in a.at:
         x = np.array([float(v) for v in s.split(",")])
         print(s, " ".join("%s=%.6g" % kv for kv in zip(func_names(t.joints), t.read(x))))

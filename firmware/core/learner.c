@@ -7,13 +7,15 @@
 void learner_default_params(learner_params_t *p)
 {
     p->alpha = 0.1f;
-    p->beta = 0.1f;
     p->lambda = 0.5f;
     p->gamma = 0.95f;
-    p->sigma_init = 10.0f;
-    p->sigma_min = 0.5f;
-    p->sigma_max = 10.0f;
-    p->mu_max = 20.0f;
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        p->beta[j] = 0.1f;
+        p->sigma_init[j] = 10.0f;
+        p->sigma_min[j] = 0.5f;
+        p->sigma_max[j] = 10.0f;
+        p->mu_max[j] = 20.0f;
+    }
     p->queue_len = 5u;
 }
 
@@ -24,20 +26,24 @@ static int in_unit(float x)
 
 int learner_params_check(const learner_params_t *p)
 {
-    if (!in_unit(p->alpha) || !in_unit(p->beta))
+    if (!in_unit(p->alpha))
         return LEARNER_E_RATE;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        if (!in_unit(p->beta[j]))
+            return LEARNER_E_RATE;
     if (!in_unit(p->lambda))
         return LEARNER_E_LAMBDA;
     if (!in_unit(p->gamma))
         return LEARNER_E_GAMMA;
-    /* Written so that NaN fails; -inf..+inf (the literal paper) passes. */
-    if (!(p->sigma_init > 0.0f && isfinite(p->sigma_init) && p->sigma_min <= p->sigma_init &&
-          p->sigma_init <= p->sigma_max))
-        return LEARNER_E_SIGMA;
-    if (isfinite(p->sigma_min) && !(p->sigma_min > 0.0f))
-        return LEARNER_E_SIGMA;
-    if (!(p->mu_max > 0.0f))
-        return LEARNER_E_MU;
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        /* Written so that NaN fails; -inf..+inf (the literal paper) passes. */
+        const float s0 = p->sigma_init[j], lo = p->sigma_min[j], hi = p->sigma_max[j];
+        if (!(s0 > 0.0f && isfinite(s0) && lo <= s0 && s0 <= hi) || (isfinite(lo) && !(lo > 0.0f)))
+            return LEARNER_E_SIGMA;
+    }
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        if (!(p->mu_max[j] > 0.0f))
+            return LEARNER_E_MU;
     if (p->queue_len < 1u || p->queue_len > RLARM_QUEUE_MAX)
         return LEARNER_E_QUEUE;
     return LEARNER_OK;
@@ -52,10 +58,12 @@ int learner_init(learner_t *l, const learner_params_t *p, float *w, uint32_t siz
     l->p = *p;
     l->w = w;
     l->size = size;
-    l->mu_lo = -p->mu_max / k;
-    l->mu_hi = p->mu_max / k;
-    l->sigma_lo = p->sigma_min / k;
-    l->sigma_hi = p->sigma_max / k;
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        l->lo[j] = -p->mu_max[j] / k;
+        l->hi[j] = p->mu_max[j] / k;
+        l->lo[RLARM_JOINTS + j] = p->sigma_min[j] / k;
+        l->hi[RLARM_JOINTS + j] = p->sigma_max[j] / k;
+    }
     float d = 1.0f;
     for (uint32_t j = 0; j < RLARM_QUEUE_MAX; j++) {
         l->decay[j] = d;
@@ -65,7 +73,7 @@ int learner_init(learner_t *l, const learner_params_t *p, float *w, uint32_t siz
         for (uint32_t c = 0; c < size; c++) {
             float *cell = w + c * (uint32_t)RLARM_FUNCS;
             for (int f = 0; f < RLARM_FUNCS; f++)
-                cell[f] = f >= RLARM_F_SIGMA(0) ? p->sigma_init / k : 0.0f;
+                cell[f] = f >= RLARM_F_SIGMA(0) ? p->sigma_init[f - RLARM_F_SIGMA(0)] / k : 0.0f;
         }
     }
     learner_reset(l);
@@ -126,10 +134,12 @@ static void update_visit(learner_t *l, const learner_visit_t *v, const actor_bou
 {
     const float inv_k = 1.0f / (float)RLARM_CMAC_K;
     const float dv = l->p.alpha * eps * d * inv_k;
-    const float da = l->p.beta * eps * d * inv_k;
     float step[2 * RLARM_JOINTS];
-    for (int i = 0; i < 2 * RLARM_JOINTS; i++)
-        step[i] = da * v->e[i];
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        const float da = l->p.beta[j] * eps * d * inv_k;
+        step[j] = da * v->e[j];
+        step[RLARM_JOINTS + j] = da * v->e[RLARM_JOINTS + j];
+    }
     for (int k = 0; k < RLARM_CMAC_K; k++) {
         float *cell = l->w + v->tiles[k] * (uint32_t)RLARM_FUNCS;
         float *actor = cell + RLARM_F_MU(0);
@@ -152,11 +162,9 @@ void learner_update(learner_t *l, const uint32_t tiles[RLARM_CMAC_K],
     if (l->count < n)
         l->count++;
     actor_bounds_t b;
-    for (int j = 0; j < RLARM_JOINTS; j++) {
-        b.lo[j] = l->mu_lo;
-        b.hi[j] = l->mu_hi;
-        b.lo[RLARM_JOINTS + j] = l->sigma_lo;
-        b.hi[RLARM_JOINTS + j] = l->sigma_hi;
+    for (int i = 0; i < 2 * RLARM_JOINTS; i++) {
+        b.lo[i] = l->lo[i];
+        b.hi[i] = l->hi[i];
     }
     /* newest first: slot head, head - 1, ... wrapping (no division on this hot path) */
     uint32_t slot = l->head;

@@ -121,7 +121,8 @@ int main(void)
     {
         learner_params_t p;
         learner_default_params(&p);
-        p.mu_max = lim.torque_max;
+        for (int j = 0; j < RLARM_JOINTS; j++)
+            p.mu_max[j] = lim.torque_max;
         if (ctrl_learn_init(&ctrl, &p, ram_w, CTRL_LEARN_SEED) != CTRL_OK) {
             put_str("FAIL ctrl_learn_init\n");
             return 1;

@@ -4,9 +4,13 @@
  * improves. Its own runner: the suites of tests/check_*.c are 2-joint. */
 #include <check.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "io/tables.h"
+#include "rlarm_ctrl.h"
 #include "learn/eval.h"
 #include "learn/train.h"
 #include "sim/arm.h"
@@ -190,12 +194,85 @@ START_TEST(test_training_improves)
     memset(&first, 0, sizeof first);
     memset(&middle, 0, sizeof middle);
     memset(&last, 0, sizeof last);
-    for (int c = 0; c < 20; c++)
-        trainer_cycle(&t, 5000u, c < 5 ? &first : c < 15 ? &middle : &last);
-    /* cycles 16-20 against 1-5 (seed 1 measured: successes 428 against 282,
-     * steps 130 k against 108 k) */
-    ck_assert_uint_gt(last.successes, first.successes * 13u / 10u);
-    ck_assert_uint_gt(last.steps, first.steps * 11u / 10u);
+    for (int c = 0; c < 30; c++)
+        trainer_cycle(&t, 5000u, c < 5 ? &first : c < 25 ? &middle : &last);
+    /* cycles 26-30 against 1-5 (seed 1 measured: successes 281 against 163,
+     * steps 186 k against 137 k; the distal joints' small sigma explores slowly) */
+    ck_assert_uint_gt(last.successes, first.successes * 15u / 10u);
+    ck_assert_uint_gt(last.steps, first.steps * 12u / 10u);
+}
+END_TEST
+
+/* The preset's actor constants per joint: the shoulder's in the scale of each
+ * joint's torque limit (20, 5, 1.5 Nm: r = 1, 1/4, 3/40), beta by r^2. */
+START_TEST(test_preset_joint_constants)
+{
+    scenario_t s;
+    preset_t p;
+    scn_default(&s);
+    ck_assert_int_eq(preset_get(PRESET_3LINK, &s, 0, &p), 0);
+    const learner_params_t *q = &p.params;
+    const double mu[3] = {20.0, 5.0, 1.5}, smin[3] = {0.5, 0.125, 0.0375},
+                 smax[3] = {10.0, 2.5, 0.75}, beta[3] = {0.1, 0.00625, 0.0005625};
+    for (int j = 0; j < 3; j++) {
+        ck_assert_double_eq_tol((double)q->mu_max[j], mu[j], 1e-6 * mu[j]);
+        ck_assert_double_eq_tol((double)q->sigma_min[j], smin[j], 1e-6 * smin[j]);
+        ck_assert_double_eq_tol((double)q->sigma_max[j], smax[j], 1e-6 * smax[j]);
+        ck_assert_double_eq_tol((double)q->sigma_init[j], smax[j], 1e-6 * smax[j]);
+        ck_assert_double_eq_tol((double)q->beta[j], beta[j], 1e-6 * beta[j]);
+    }
+}
+END_TEST
+
+/* A three-joint tables file keeps every joint's constants (format version 2) and
+ * checks each joint's weights against that joint's own bounds. */
+START_TEST(test_tables_per_joint)
+{
+    static float tw[64 * RLARM_FUNCS], back[64 * RLARM_FUNCS];
+    static unsigned char buf[256 + sizeof tw];
+    scenario_t s;
+    preset_t p;
+    scn_default(&s);
+    ck_assert_int_eq(preset_get(PRESET_3LINK, &s, 64u, &p), 0);
+    learner_t l;
+    ck_assert_int_eq(learner_init(&l, &p.params, tw, 64u, 1), LEARNER_OK);
+    tbl_meta_t m;
+    memset(&m, 0, sizeof m);
+    m.layout = p.layout;
+    strcpy(m.preset, PRESET_3LINK);
+    m.params = p.params;
+    prng_seed(&m.prng, 1, 54);
+    m.dt = 0.02f;
+    m.torque_max = 20.0f;
+    char dir[] = "/tmp/rlarm_arm3_XXXXXX", path[64], err[256];
+    ck_assert_ptr_nonnull(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/t.bin", dir);
+    ck_assert_int_eq(tbl_save(path, &m, tw, err, sizeof err), 0);
+    FILE *f = fopen(path, "rb");
+    ck_assert_ptr_nonnull(f);
+    const size_t n = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    remove(path);
+    rmdir(dir);
+    ck_assert_uint_eq(n, TBL_HEADER_BYTES + sizeof tw + 4u);
+    tbl_meta_t got;
+    ck_assert_int_eq(tbl_parse(buf, n, "t.bin", &got, back, 64 * RLARM_FUNCS, err, sizeof err), 0);
+    ck_assert_mem_eq(&got.params, &p.params, sizeof p.params);
+    /* 1.25 (= 5 Nm / K) is joint 2's mu bound, beyond joint 3's 0.375 */
+    const struct { int f; int ok; } cases[] = {{RLARM_F_MU(1), 1}, {RLARM_F_MU(2), 0},
+                                               {RLARM_F_MU(0), 1}};
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        const float v = 1.25f;
+        const size_t off = TBL_HEADER_BYTES + 4u * (5u * RLARM_FUNCS + (size_t)cases[i].f);
+        unsigned char work[sizeof buf];
+        memcpy(work, buf, n);
+        memcpy(work + off, &v, 4); /* little-endian hosts, as the format */
+        const uint32_t crc = ctrl_crc32(0, work, n - 4);
+        for (int b = 0; b < 4; b++)
+            work[n - 4 + (size_t)b] = (unsigned char)(crc >> (8 * b));
+        const int rc = tbl_parse(work, n, "t.bin", &got, back, 64 * RLARM_FUNCS, err, sizeof err);
+        ck_assert_msg(cases[i].ok ? rc == 0 : rc == TBL_E_VALUE, "case %zu: %d %s", i, rc, err);
+    }
 }
 END_TEST
 
@@ -207,6 +284,8 @@ static Suite *arm3_suite(void)
     tcase_add_test(c, test_joint_limits);
     tcase_add_test(c, test_no_tunnelling);
     tcase_add_test(c, test_default_is_valid);
+    tcase_add_test(c, test_preset_joint_constants);
+    tcase_add_test(c, test_tables_per_joint);
     suite_add_tcase(su, c);
     TCase *m = tcase_create("cspace");
     tcase_add_unchecked_fixture(m, build_map, NULL);

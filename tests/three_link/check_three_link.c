@@ -55,6 +55,42 @@ START_TEST(learner_three_torques)
 }
 END_TEST
 
+/* Three joints, three sets of bounds: each weight stops at its own joint's. */
+START_TEST(learner_per_joint_clipping)
+{
+    learner_params_t p;
+    learner_t l;
+    learner_default_params(&p);
+    const float mu[3] = {20.0f, 5.0f, 1.5f}, lo[3] = {0.5f, 0.125f, 0.0625f},
+                hi[3] = {10.0f, 2.5f, 1.0f};
+    for (int j = 0; j < 3; j++) {
+        p.mu_max[j] = mu[j];
+        p.sigma_min[j] = lo[j];
+        p.sigma_max[j] = p.sigma_init[j] = hi[j];
+    }
+    ck_assert_int_eq(learner_init(&l, &p, w, 4096u, 1), LEARNER_OK);
+    const uint32_t t[RLARM_CMAC_K] = {9, 10, 11, 12};
+    /* mu up, sigma down, hard */
+    const float e[6] = {1e3f, 1e3f, 1e3f, -1e3f, -1e3f, -1e3f};
+    for (int i = 0; i < 3; i++)
+        learner_update(&l, t, e, 1e4f);
+    for (int j = 0; j < 3; j++) {
+        ck_assert_float_eq(w[10 * RLARM_FUNCS + RLARM_F_MU(j)], mu[j] / 4.0f);
+        ck_assert_float_eq(w[10 * RLARM_FUNCS + RLARM_F_SIGMA(j)], lo[j] / 4.0f);
+    }
+    learner_reset(&l);
+    const float f[6] = {-1e3f, -1e3f, -1e3f, 1e3f, 1e3f, 1e3f};
+    for (int i = 0; i < 3; i++)
+        learner_update(&l, t, f, 1e4f);
+    float out[RLARM_FUNCS];
+    cmac_read(w, t, out);
+    for (int j = 0; j < 3; j++) {
+        ck_assert_float_eq(out[RLARM_F_MU(j)], -mu[j]);
+        ck_assert_float_eq(out[RLARM_F_SIGMA(j)], hi[j]);
+    }
+}
+END_TEST
+
 START_TEST(reward_three_joints)
 {
     rl_event_t ev = {RL_EV_NONE, 0, {11.0f, -12.0f, 10.5f}};
@@ -73,6 +109,7 @@ int main(void)
     TCase *c = tcase_create("core");
     tcase_add_test(c, layout_and_tiles);
     tcase_add_test(c, learner_three_torques);
+    tcase_add_test(c, learner_per_joint_clipping);
     tcase_add_test(c, reward_three_joints);
     suite_add_tcase(s, c);
     SRunner *sr = srunner_create(s);

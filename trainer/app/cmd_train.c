@@ -41,7 +41,7 @@ typedef struct {
     const char *out;            /* --out */
     const char *scenario;       /* --scenario */
     int model;                  /* --model: arm_model_t, -1 when not given */
-    double sigma_min, sigma_max; /* --sigma-min, --sigma-max; -1 when not given */
+    double sigma_min, sigma_max; /* --sigma-min, --sigma-max (joint 0's); -1 when not given */
     int literal, resume, force;  /* --literal, --resume, --force */
 } train_opts_t;
 
@@ -84,9 +84,11 @@ static const cli_opt_t train_opts[] = {
     {"--model", CLI_ENUM, NULL, O(model), 0, 0, 0, arm_model_name, NULL, 0,
      "dynamics (default: the scenario's, paper)"},
     {"--sigma-min", CLI_DOUBLE, "NM", O(sigma_min), 0.01, 100, 0, NULL, NULL, 0,
-     "lower bound of the exploration sigma (default: the preset's)"},
+     "lower bound of the exploration sigma (default: the preset's); more joints: the "
+     "shoulder's, the others' scaled by their torque limits"},
     {"--sigma-max", CLI_DOUBLE, "NM", O(sigma_max), 0.01, 100, 0, NULL, NULL, 0,
-     "upper bound of the exploration sigma (default: the preset's)"},
+     "upper bound of the exploration sigma (default: the preset's); more joints: the "
+     "shoulder's, the others' scaled as the lower"},
     {"--literal", CLI_FLAG, NULL, O(literal), 0, 0, 0, NULL, NULL, 0,
      "drop the mu and sigma bounds: the paper as printed (it diverges)"},
 };
@@ -251,18 +253,21 @@ static int setup_new(run_t *r)
                          (unsigned)r->o.size, RLARM_CMAC_CAPACITY);
     learner_params_t *p = &r->preset.params;
     if (r->o.sigma_min > 0)
-        p->sigma_min = (float)r->o.sigma_min;
+        p->sigma_min[0] = (float)r->o.sigma_min;
     if (r->o.sigma_max > 0)
-        p->sigma_max = (float)r->o.sigma_max;
+        p->sigma_max[0] = (float)r->o.sigma_max;
+    preset_scale_joints(&r->scn, p);
     if (r->o.literal) {
-        p->mu_max = (float)INFINITY;
-        p->sigma_min = -(float)INFINITY;
-        p->sigma_max = (float)INFINITY;
+        for (int j = 0; j < RLARM_JOINTS; j++) {
+            p->mu_max[j] = (float)INFINITY;
+            p->sigma_min[j] = -(float)INFINITY;
+            p->sigma_max[j] = (float)INFINITY;
+        }
     }
     const int prc = learner_params_check(p);
     if (prc != LEARNER_OK)
         return cli_error(CMD, "--sigma-min/--sigma-max: need sigma-min <= %g <= sigma-max: %s",
-                         (double)p->sigma_init, learner_status_name(prc));
+                         (double)p->sigma_init[0], learner_status_name(prc));
     if (check_fresh(r) != 0)
         return EXIT_BADARG;
     trainer_init(&r->t, &r->scn, &r->preset, weights, (uint64_t)r->o.seed, 1);
@@ -287,13 +292,13 @@ static int check_resume_opts(const run_t *r, const tbl_meta_t *m)
     if (g->size && (!m->layout.hashed || o->size != m->layout.size))
         return cli_error(CMD, "--size: the checkpoint's table has %u cells (%s)", m->layout.size,
                          m->layout.hashed ? "hashed" : "direct");
-    if (g->sigma_min && (float)o->sigma_min != p->sigma_min)
+    if (g->sigma_min && (float)o->sigma_min != p->sigma_min[0])
         return cli_error(CMD, "--sigma-min: the checkpoint was trained with %g",
-                         (double)p->sigma_min);
-    if (g->sigma_max && (float)o->sigma_max != p->sigma_max)
+                         (double)p->sigma_min[0]);
+    if (g->sigma_max && (float)o->sigma_max != p->sigma_max[0])
         return cli_error(CMD, "--sigma-max: the checkpoint was trained with %g",
-                         (double)p->sigma_max);
-    if (o->literal && isfinite(p->mu_max))
+                         (double)p->sigma_max[0]);
+    if (o->literal && isfinite(p->mu_max[0]))
         return cli_error(CMD, "--literal: the checkpoint was trained with the mu and sigma "
                               "bounds");
     return 0;

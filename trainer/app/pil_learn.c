@@ -102,7 +102,8 @@ int pil_learn(const pil_learn_t *o)
     ctrl_limits_default(&lim);
     learner_params_t p;
     learner_default_params(&p);
-    p.mu_max = lim.torque_max;
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        p.mu_max[j] = lim.torque_max;
     if (ctrl_init(&c.ctrl, &start.tab, &lim) != CTRL_OK ||
         ctrl_learn_init(&c.ctrl, &p, ram, CTRL_LEARN_SEED) != CTRL_OK)
         return cli_error(o->cmd, "%s: the controller refused the tables", o->tables);

@@ -133,13 +133,15 @@ static void header_of(const tbl_meta_t *m, tbl_header_t *h)
     h->dt[0] = m->dt;
     h->torque_max[0] = m->torque_max;
     h->alpha[0] = p->alpha;
-    h->beta[0] = p->beta;
+    for (int j = 0; j < TBL_JOINT_VALUES; j++) {
+        h->beta[j] = p->beta[j];
+        h->sigma_init[j] = p->sigma_init[j];
+        h->sigma_min[j] = p->sigma_min[j];
+        h->sigma_max[j] = p->sigma_max[j];
+        h->mu_max[j] = p->mu_max[j];
+    }
     h->lambda[0] = p->lambda;
     h->gamma[0] = p->gamma;
-    h->sigma_init[0] = p->sigma_init;
-    h->sigma_min[0] = p->sigma_min;
-    h->sigma_max[0] = p->sigma_max;
-    h->mu_max[0] = p->mu_max;
     h->queue_len[0] = p->queue_len;
     h->seed[0] = m->seed;
     h->cycles[0] = m->cycles;
@@ -213,9 +215,27 @@ static size_t first_nonfinite(const float *w, size_t n)
     return i;
 }
 
+/* 1 when the file can hold p's per-joint constants: every joint's are those the
+ * header keeps for it (a two-joint file keeps one value for both joints). */
+static int joint_values_fit(const learner_params_t *p)
+{
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        const int i = j % TBL_JOINT_VALUES;
+        if (p->beta[j] != p->beta[i] || p->sigma_init[j] != p->sigma_init[i] ||
+            p->sigma_min[j] != p->sigma_min[i] || p->sigma_max[j] != p->sigma_max[i] ||
+            p->mu_max[j] != p->mu_max[i])
+            return 0;
+    }
+    return 1;
+}
+
 int tbl_save(const char *path, const tbl_meta_t *meta, const float *w, char *err, size_t errlen)
 {
     const size_t nw = (size_t)meta->layout.size * RLARM_FUNCS;
+    if (!joint_values_fit(&meta->params))
+        return fail(err, errlen, TBL_E_VALUE, path,
+                    "the joints' learning constants differ: a two-joint file holds one value "
+                    "of beta, sigma_init, sigma_min, sigma_max and mu_max for both; not written");
     const size_t bad = first_nonfinite(w, nw);
     if (bad < nw) {
         snprintf(err, errlen, "%s: weight %zu (cell %zu, function %zu) is not finite: the "
@@ -312,13 +332,16 @@ static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, si
     m->torque_max = h.torque_max[0];
     learner_params_t *p = &m->params;
     p->alpha = h.alpha[0];
-    p->beta = h.beta[0];
+    for (int j = 0; j < RLARM_JOINTS; j++) { /* a two-joint file's one value is both joints' */
+        const int i = j % TBL_JOINT_VALUES;
+        p->beta[j] = h.beta[i];
+        p->sigma_init[j] = h.sigma_init[i];
+        p->sigma_min[j] = h.sigma_min[i];
+        p->sigma_max[j] = h.sigma_max[i];
+        p->mu_max[j] = h.mu_max[i];
+    }
     p->lambda = h.lambda[0];
     p->gamma = h.gamma[0];
-    p->sigma_init = h.sigma_init[0];
-    p->sigma_min = h.sigma_min[0];
-    p->sigma_max = h.sigma_max[0];
-    p->mu_max = h.mu_max[0];
     p->queue_len = h.queue_len[0];
     m->seed = h.seed[0];
     m->cycles = h.cycles[0];
@@ -341,17 +364,23 @@ static int parse_header(buf_t *b, tbl_meta_t *m, const char *path, char *err, si
 }
 
 /* Why weight value v of function f breaks the bounds of params p, or NULL. The
- * learner clips each mu weight to [-mu_max/K, mu_max/K] and each sigma weight to
- * [sigma_min/K, sigma_max/K], in float, exactly as computed here. */
+ * learner clips each mu_j weight to [-mu_max_j/K, mu_max_j/K] and each sigma_j
+ * weight to [sigma_min_j/K, sigma_max_j/K], in float, exactly as computed here. */
 static const char *weight_fault(const learner_params_t *p, int f, float v)
 {
     const float k = (float)RLARM_CMAC_K;
     if (!isfinite(v))
         return "is not finite";
-    if (f >= RLARM_F_MU(0) && f < RLARM_F_SIGMA(0) && !(v >= -p->mu_max / k && v <= p->mu_max / k))
-        return "is beyond the file's torque bound mu_max / K";
-    if (f >= RLARM_F_SIGMA(0) && !(v >= p->sigma_min / k && v <= p->sigma_max / k))
-        return "is outside the file's sigma band [sigma_min / K, sigma_max / K]";
+    if (f >= RLARM_F_MU(0) && f < RLARM_F_SIGMA(0)) {
+        const float m = p->mu_max[f - RLARM_F_MU(0)];
+        if (!(v >= -m / k && v <= m / k))
+            return "is beyond the file's torque bound mu_max / K";
+    }
+    if (f >= RLARM_F_SIGMA(0)) {
+        const int j = f - RLARM_F_SIGMA(0);
+        if (!(v >= p->sigma_min[j] / k && v <= p->sigma_max[j] / k))
+            return "is outside the file's sigma band [sigma_min / K, sigma_max / K]";
+    }
     return NULL;
 }
 

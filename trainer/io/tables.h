@@ -3,7 +3,7 @@
  * format, all fields little-endian, floats IEEE 754 binary32.
  *
  *   the header      TBL_HEADER_FIELDS below, in that order, nothing between them
- *                   (TBL_HEADER_BYTES = 188 bytes for J = 2)
+ *                   (TBL_HEADER_BYTES = 188 bytes for J = 2, 252 for J = 3)
  *   the weights     4*size*F bytes, f32, cell-major: w[cell * F + f]
  *   the run record  checkpoints only: TBL_RUN_FIELDS below (TBL_RUN_BYTES = 16), what
  *                   ties the checkpoint to its run folder
@@ -14,8 +14,15 @@
  * kept as tools/tables_format.json and checked by make check) derive from them.
  *
  * The loader also checks every weight against the bounds the file records: each
- * mu weight within [-mu_max/K, mu_max/K], each sigma weight within
- * [sigma_min/K, sigma_max/K] (the learner's clipping, rlarm_learner.h).
+ * mu_j weight within [-mu_max_j/K, mu_max_j/K], each sigma_j weight within
+ * [sigma_min_j/K, sigma_max_j/K] (the learner's clipping, rlarm_learner.h).
+ *
+ * The learner's per-joint constants (beta, sigma_init, sigma_min, sigma_max, mu_max)
+ * take TBL_JOINT_VALUES numbers each: one per joint when J > 2 (format version 2),
+ * but one for both joints when J = 2, the two-joint layout of version 1 kept byte
+ * for byte (tests/pinned.txt). A two-joint arm has one torque limit for both joints
+ * (scenario torque_max), so its joints' constants are equal; tbl_save refuses
+ * two-joint constants that differ.
  */
 #ifndef RLARM_TABLES_H
 #define RLARM_TABLES_H
@@ -28,7 +35,8 @@
 #include "sim/scenario.h"
 
 #define TBL_MAGIC "RLARMTB"
-#define TBL_VERSION 1u
+#define TBL_VERSION (RLARM_JOINTS > 2 ? 2u : 1u)
+#define TBL_JOINT_VALUES (RLARM_JOINTS > 2 ? RLARM_JOINTS : 1)
 #define TBL_KIND_TABLES 0u
 #define TBL_KIND_CHECKPOINT 1u
 #define TBL_MAX_TRIALS 1000000u /* trials per cycle a run record may hold */
@@ -54,13 +62,13 @@
     X(dt, F32, 1, "control interval, s")                                                     \
     X(torque_max, F32, 1, "torque saturation, Nm")                                           \
     X(alpha, F32, 1, "learning rate of V")                                                   \
-    X(beta, F32, 1, "learning rate of mu and sigma")                                         \
+    X(beta, F32, TBL_JOINT_VALUES, "learning rate of mu and sigma; per joint (J = 2: one for both)") \
     X(lambda, F32, 1, "eligibility decay")                                                   \
     X(gamma, F32, 1, "discount")                                                             \
-    X(sigma_init, F32, 1, "initial sigma, Nm")                                               \
-    X(sigma_min, F32, 1, "sigma floor, Nm")                                                  \
-    X(sigma_max, F32, 1, "sigma ceiling, Nm")                                                \
-    X(mu_max, F32, 1, "|mu| bound, Nm")                                                      \
+    X(sigma_init, F32, TBL_JOINT_VALUES, "initial sigma, Nm; per joint (J = 2: one for both)") \
+    X(sigma_min, F32, TBL_JOINT_VALUES, "sigma floor, Nm; per joint (J = 2: one for both)")  \
+    X(sigma_max, F32, TBL_JOINT_VALUES, "sigma ceiling, Nm; per joint (J = 2: one for both)") \
+    X(mu_max, F32, TBL_JOINT_VALUES, "|mu| bound, Nm; per joint (J = 2: one for both)")      \
     X(queue_len, U32, 1, "visits kept for the eligibility trace")                            \
     X(seed, U64, 1, "training seed")                                                         \
     X(cycles, U32, 1, "cycles trained")                                                      \

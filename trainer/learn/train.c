@@ -9,6 +9,22 @@
 #define VEL_WIDTH 4.0f
 #define VEL_Q 6u
 
+void preset_scale_joints(const scenario_t *s, learner_params_t *p)
+{
+    double huge[RLARM_JOINTS], lim[RLARM_JOINTS];
+    for (int j = 0; j < RLARM_JOINTS; j++)
+        huge[j] = HUGE_VAL;
+    arm_saturate(s, huge, lim); /* each joint's torque limit */
+    for (int j = 0; j < RLARM_JOINTS; j++) {
+        const float r = (float)(lim[j] / lim[0]);
+        p->mu_max[j] = (float)lim[j];
+        p->sigma_init[j] = p->sigma_init[0] * r;
+        p->sigma_min[j] = p->sigma_min[0] * r;
+        p->sigma_max[j] = p->sigma_max[0] * r;
+        p->beta[j] = p->beta[0] * r * r;
+    }
+}
+
 int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p)
 {
     float pos_width;
@@ -44,7 +60,7 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
     memset(p->name, 0, sizeof p->name);
     strncpy(p->name, name, sizeof p->name - 1);
     learner_default_params(&p->params);
-    p->params.mu_max = (float)s->torque_max;
+    preset_scale_joints(s, &p->params);
     return 0;
 }
 

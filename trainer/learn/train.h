@@ -34,6 +34,21 @@ typedef struct {
  * preset is for another joint count than the build's (case1, case2: 2; case2-3link: 3). */
 int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p);
 
+/* Set every joint's actor constants from the shoulder's (joint 0's) in p, in the
+ * scale of each joint's torque limit tau_j (arm_saturate's) with r_j = tau_j / tau_0:
+ * mu_max_j = tau_j; sigma_init, sigma_min, sigma_max times r_j; beta times r_j^2.
+ * That is the shoulder's learner in units of each joint's torque: with tau = r u,
+ * eq. 9's eligibilities scale by 1/r, so the step beta r^2 moves mu_j and sigma_j by
+ * r times the shoulder's step in u, the same fraction of their range. Measured on
+ * case2-3link (20, 5, 1.5 Nm; seed 1, 600 cycles, README "Three links"): one scalar
+ * for all joints (the two-link constants) escapes the hover trap at cycle 947 and
+ * reaches 68.6% greedy; the bounds scaled but beta 0.1 on every joint (a 16 and 178
+ * times larger relative step on joints 2 and 3) stays trapped, 25.8%; beta times r_j
+ * escapes at 263 but plateaus lower (98.7%, 4,346 successes at cycle 600); beta times
+ * r_j^2 escapes at 503 and reaches 99.4% (4,505 at cycle 600). Two links: r = 1, the
+ * constants unchanged. */
+void preset_scale_joints(const scenario_t *s, learner_params_t *p);
+
 /* Outcome counts of some trials. */
 typedef struct {
     uint32_t trials, successes, obstacle_hits, limit_hits, timeouts, speed_penalties;
