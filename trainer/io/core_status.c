@@ -26,11 +26,11 @@ const char *learner_status_name(int code)
 {
     static const char *const t[] = {
         [-LEARNER_OK] = "LEARNER_OK",
-        [-LEARNER_E_RATE] = "LEARNER_E_RATE (alpha or beta not in [0, 1])",
+        [-LEARNER_E_RATE] = "LEARNER_E_RATE (alpha or a joint's beta not in [0, 1])",
         [-LEARNER_E_LAMBDA] = "LEARNER_E_LAMBDA (lambda not in [0, 1])",
         [-LEARNER_E_GAMMA] = "LEARNER_E_GAMMA (gamma not in [0, 1])",
-        [-LEARNER_E_SIGMA] = "LEARNER_E_SIGMA (not sigma_min <= sigma_init <= sigma_max)",
-        [-LEARNER_E_MU] = "LEARNER_E_MU (mu_max not > 0)",
+        [-LEARNER_E_SIGMA] = "LEARNER_E_SIGMA (a joint not sigma_min <= sigma_init <= sigma_max)",
+        [-LEARNER_E_MU] = "LEARNER_E_MU (a joint's mu_max not > 0)",
         [-LEARNER_E_QUEUE] = "LEARNER_E_QUEUE (queue_len not in 1..RLARM_QUEUE_MAX)",
     };
     return lookup(t, (int)(sizeof t / sizeof t[0]), code);
