@@ -42,7 +42,7 @@ static void trig_of(const double th[2], arm_trig_t *t)
  * reduction (a step of at most pi/4, which RK4's stages and the interpolated
  * checks stay far below at any speed the arm reaches); a larger step, or NaN,
  * takes the full trig_of of th + d. out may be t. */
-static inline void trig_shift(const arm_trig_t *t, const double th[2], const double d[2],
+static RLARM_ALWAYS_INLINE void trig_shift(const arm_trig_t *t, const double th[2], const double d[2],
                               arm_trig_t *out)
 {
     static const double pio4 = 7.85398163397448309616e-01;
@@ -129,8 +129,9 @@ double arm_energy(arm_model_t model, const arm_state_t *s)
 }
 
 /* One RK4 step from *st, whose trig is *t0; leaves the end state's trig in *t1.
- * The stages' and the end's trig are t0 shifted by their angle steps (trig_shift). */
-static void rk4_trig(arm_model_t model, arm_state_t *st, const double tau[2], double h,
+ * The stages' and the end's trig are t0 shifted by their angle steps (trig_shift).
+ * Inlined where the model is a constant, so that no stage tests it. */
+static RLARM_ALWAYS_INLINE void rk4_trig(arm_model_t model, arm_state_t *st, const double tau[2], double h,
                      const arm_trig_t *t0, arm_trig_t *t1)
 {
     double k1[2], k2[2], k3[2], k4[2], d[2], v2[2], v3[2], v4[2];
@@ -399,7 +400,10 @@ void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int fre
     trig_of(cur.th, &t0);
     for (int k = 0; k < n_sub; k++) {
         arm_state_t prev = cur;
-        rk4_trig(s->model, &cur, ts, s->substep, &t0, &t1);
+        if (s->model == ARM_MODEL_RIGID)
+            rk4_trig(ARM_MODEL_RIGID, &cur, ts, s->substep, &t0, &t1);
+        else
+            rk4_trig(ARM_MODEL_PAPER, &cur, ts, s->substep, &t0, &t1);
         if (!free_arm && check_substep(s, &prev, &cur, &t0, &t1, st, ev))
             return;
         t0 = t1;
