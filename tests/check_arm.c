@@ -392,6 +392,41 @@ START_TEST(test_nan_is_a_limit)
 }
 END_TEST
 
+/* arm_step's clearance map (arm.c) belongs to one geometry: after a step far from
+ * every obstacle has marked the region clear, an obstacle moved onto the arm, or D
+ * moved under the tip, is still found by the next step from the same state. */
+START_TEST(test_step_sees_moved_geometry)
+{
+    scenario_t s;
+    const arm_state_t start = {{3.0, -0.3}, {0.0, 0.0}};
+    arm_state_t st = start;
+    rl_event_t ev;
+    const double tau[2] = {0.0, 0.0};
+    double elbow[2], tip[2];
+    scn_default(&s);
+    arm_fk(start.th, elbow, tip);
+    arm_step(&s, &st, tau, 0, &ev);
+    ck_assert_int_eq(ev.kind, RL_EV_NONE);
+    /* a 2 cm square on the tip */
+    const scn_rect_t on_tip = {tip[0] - 0.01, tip[1] - 0.01, tip[0] + 0.01, tip[1] + 0.01};
+    s.obs[0] = on_tip;
+    st = start;
+    arm_step(&s, &st, tau, 0, &ev);
+    ck_assert_int_eq(ev.kind, RL_EV_OBSTACLE);
+    ck_assert_int_eq(ev.joint, 1);
+    /* the default again, then D on the tip */
+    scn_default(&s);
+    st = start;
+    arm_step(&s, &st, tau, 0, &ev);
+    ck_assert_int_eq(ev.kind, RL_EV_NONE);
+    s.dest[0] = tip[0];
+    s.dest[1] = tip[1];
+    st = start;
+    arm_step(&s, &st, tau, 0, &ev);
+    ck_assert_int_eq(ev.kind, RL_EV_SUCCESS);
+}
+END_TEST
+
 /* ---- trig ------------------------------------------------------------------------- */
 
 /* |got - want| in units of want's last place. */
@@ -450,6 +485,7 @@ Suite *arm_suite(void)
     tcase_add_test(col, test_step_saturates_and_is_deterministic);
     tcase_add_test(col, test_nan_is_a_limit);
     tcase_add_test(col, test_arrive_speed);
+    tcase_add_test(col, test_step_sees_moved_geometry);
     suite_add_tcase(su, col);
     return su;
 }

@@ -9,10 +9,14 @@
  * formula with the small angle step's sine and cosine (trig_shift), and
  * sin(theta1 - theta2) comes by the addition formula too. The trig of a substep's
  * end state is shared by its collision check and by the next substep's first stage.
+ * In front of the checks, a clearance map of the joint box (clear_by_map) skips the
+ * substeps that no check could stop: most of them.
  */
 #include "sim/arm.h"
 
 #include <math.h>
+#include <stddef.h>
+#include <string.h>
 #include "sim/geom.h"
 #include "sim/trig.h"
 
@@ -320,21 +324,15 @@ static void motion_bounds(const arm_state_t *a, const arm_state_t *b, double *b_
     *b_link2 = *b_link1 + ARM_L2 * fabs(dphi);
 }
 
-/* 1 when no configuration after prev (trig tp) up to cur can hold an event, so the
- * interpolated checks and the one at cur would all pass and can be skipped: a point
- * that moves at most b can only enter an obstacle if it starts inside the obstacle
- * grown by b, and the tip can only come within tol of D if it starts within
- * tol + b. Joint limits: the joint box is convex, so cur inside it keeps every
- * interpolated configuration inside. (A limit at cur must still be interpolated: the last
- * free configuration before it is then just before cur.) */
-static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_trig_t *tp,
-                       double b1, double b2)
+/* 1 when no link point and no tip that moves at most b1 (link 1) and b2 (link 2,
+ * tip) from the configuration of trig t can touch an obstacle or come within tol of
+ * D: a point that moves at most b can only enter an obstacle if it starts inside
+ * the obstacle grown by b, and the tip can only come within tol of D if it starts
+ * within tol + b. */
+static int reach_clear(const scenario_t *s, const arm_trig_t *t, double b1, double b2)
 {
     double elbow[2], tip[2];
-    for (int j = 0; j < 2; j++)
-        if (!(cur->th[j] > s->th_min[j] && cur->th[j] < s->th_max[j]))
-            return 0;
-    fk_trig(tp, elbow, tip);
+    fk_trig(t, elbow, tip);
     double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1], reach = s->tol + b2;
     if (dx * dx + dy * dy <= reach * reach)
         return 0;
@@ -347,13 +345,132 @@ static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_tr
     return 1;
 }
 
-/* Checks the substep prev -> cur (trig tp and tc) at evenly spaced points,
- * configurations and rates interpolated linearly, in time order. 1 when an event
- * ended the step (then *st and *ev are set), else 0. */
-static int check_substep(const scenario_t *s, const arm_state_t *prev, const arm_state_t *cur,
-                         const arm_trig_t *tp, const arm_trig_t *tc, arm_state_t *st,
-                         rl_event_t *ev)
+/* 1 when no configuration after prev (trig tp) up to cur can hold an event, so the
+ * interpolated checks and the one at cur would all pass and can be skipped
+ * (reach_clear from prev with the motion's bounds). Joint limits: the joint box is
+ * convex, so cur inside it keeps every interpolated configuration inside. (A limit
+ * at cur must still be interpolated: the last free configuration before it is then
+ * just before cur.) */
+static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_trig_t *tp,
+                       double b1, double b2)
 {
+    for (int j = 0; j < 2; j++)
+        if (!(cur->th[j] > s->th_min[j] && cur->th[j] < s->th_max[j]))
+            return 0;
+    return reach_clear(s, tp, b1, b2);
+}
+
+/* The clearance map: an exact broad phase in front of the checks of a substep.
+ * The joint box is cut into CLEAR_N x CLEAR_N cells; a cell of level k > 0 holds
+ * no event within clear_margin[k] rad (in each joint) of itself: both joints
+ * strictly inside their limits, no link touching an obstacle, the tip farther than
+ * tol from D. A substep that ends in a cell of level k with neither joint moved more
+ * than clear_margin[k] has all its configurations, the interpolated checks' too,
+ * within that margin of its end: every check would pass, so none is made, and
+ * nothing they could find changes. A cell's level is worked out when a substep
+ * first ends in it (reach_clear at its centre with the bounds of the whole grown
+ * cell, plus 1e-9 for rounding: the checks' trig is within about 1e-15 of the true
+ * one); the map starts again empty when the scenario's limits, destination or
+ * obstacles differ from the ones it holds. Most substeps of training end far from
+ * every obstacle and from D (measured: 80% of those of case2's training are skipped). */
+#define CLEAR_N 128
+#define CLEAR_LEVELS 15
+#define CLEAR_UNKNOWN 0xffu
+#define CLEAR_EPS 1e-9
+/* rad, steps of about sqrt(2) (measured: more levels or cells gain little) */
+static const double clear_margin[CLEAR_LEVELS] = {-1.0,  0.005, 0.007, 0.01, 0.014,
+                                                  0.02,  0.028, 0.04,  0.057, 0.08,
+                                                  0.11,  0.16,  0.23,  0.32, 0.45};
+
+/* The scenario's fields from th_min to obs[n_obstacles - 1], the limits, D, tol and
+ * the obstacles among them: the map belongs to these bytes. */
+#define CLEAR_KEY_AT offsetof(scenario_t, th_min)
+#define CLEAR_KEY_MAX \
+    (offsetof(scenario_t, obs) + SCN_MAX_OBSTACLES * sizeof(scn_rect_t) - CLEAR_KEY_AT)
+
+typedef struct {
+    unsigned char key[CLEAR_KEY_MAX];       /* the bytes of the scenario it belongs to */
+    size_t key_len;                         /* how many of them; 0 until the first use */
+    double width[2], inv_width[2];          /* cell width per joint, rad, and 1 / it */
+    unsigned char level[CLEAR_N * CLEAR_N]; /* each cell's level or CLEAR_UNKNOWN, th1 slowest */
+} clear_map_t;
+
+/* File scope: arm_step's callers keep no state for it (one thread, as cspace.c). */
+static clear_map_t clear_map;
+
+/* The map of s: clear_map, emptied first if it belonged to another geometry (one
+ * memcmp per control step); NULL for a scenario with an impossible obstacle count. */
+static clear_map_t *clear_map_of(const scenario_t *s)
+{
+    clear_map_t *m = &clear_map;
+    if (s->n_obstacles < 0 || s->n_obstacles > SCN_MAX_OBSTACLES)
+        return NULL;
+    const unsigned char *key = (const unsigned char *)s + CLEAR_KEY_AT;
+    const size_t n = (size_t)s->n_obstacles, len = offsetof(scenario_t, obs) - CLEAR_KEY_AT +
+                                                   n * sizeof(scn_rect_t);
+    if (len == m->key_len && memcmp(m->key, key, len) == 0)
+        return m;
+    memcpy(m->key, key, len);
+    m->key_len = len;
+    for (int j = 0; j < 2; j++) {
+        m->width[j] = (s->th_max[j] - s->th_min[j]) / CLEAR_N;
+        m->inv_width[j] = 1.0 / m->width[j];
+    }
+    memset(m->level, CLEAR_UNKNOWN, sizeof m->level);
+    return m;
+}
+
+/* The level of cell (i0, i1): the largest k whose grown cell is clear. */
+static unsigned clear_level(const clear_map_t *m, const scenario_t *s, int i0, int i1)
+{
+    const double c[2] = {s->th_min[0] + (i0 + 0.5) * m->width[0],
+                         s->th_min[1] + (i1 + 0.5) * m->width[1]};
+    arm_trig_t t;
+    trig_of(c, &t);
+    unsigned k = 0;
+    while (k + 1 < CLEAR_LEVELS) {
+        double r[2];
+        int inside = 1;
+        for (int j = 0; j < 2; j++) {
+            r[j] = 0.5 * m->width[j] + clear_margin[k + 1] + CLEAR_EPS;
+            inside &= c[j] - r[j] > s->th_min[j] && c[j] + r[j] < s->th_max[j];
+        }
+        /* link 1 moves at most l1 r1, link 2 and the tip l1 r1 + l2 (r1 + r2) */
+        const double b1 = ARM_L1 * r[0] + CLEAR_EPS, b2 = b1 + ARM_L2 * (r[0] + r[1]);
+        if (!inside || !reach_clear(s, &t, b1, b2))
+            break;
+        k++;
+    }
+    return k;
+}
+
+/* 1 when the map m (may be NULL) rules out every event of the substep prev -> cur. */
+static int clear_by_map(clear_map_t *m, const scenario_t *s, const arm_state_t *prev,
+                        const arm_state_t *cur)
+{
+    if (m == NULL)
+        return 0;
+    const double u0 = (cur->th[0] - s->th_min[0]) * m->inv_width[0];
+    const double u1 = (cur->th[1] - s->th_min[1]) * m->inv_width[1];
+    if (!(u0 >= 0.0 && u0 < CLEAR_N && u1 >= 0.0 && u1 < CLEAR_N))
+        return 0; /* outside the box, or NaN */
+    const int i0 = (int)u0, i1 = (int)u1;
+    unsigned char *lv = &m->level[i0 * CLEAR_N + i1];
+    if (*lv == CLEAR_UNKNOWN)
+        *lv = (unsigned char)clear_level(m, s, i0, i1);
+    const double d0 = fabs(cur->th[0] - prev->th[0]), d1 = fabs(cur->th[1] - prev->th[1]);
+    return (d0 > d1 ? d0 : d1) <= clear_margin[*lv];
+}
+
+/* Checks the substep prev -> cur (trig tp and tc) at evenly spaced points,
+ * configurations and rates interpolated linearly, in time order, unless the map m
+ * rules them out. 1 when an event ended the step (then *st and *ev are set), else 0. */
+static int check_substep(const scenario_t *s, clear_map_t *m, const arm_state_t *prev,
+                         const arm_state_t *cur, const arm_trig_t *tp, const arm_trig_t *tc,
+                         arm_state_t *st, rl_event_t *ev)
+{
+    if (clear_by_map(m, s, prev, cur))
+        return 0;
     double b1, b2;
     motion_bounds(prev, cur, &b1, &b2);
     int n = geom_checks(s, b2);
@@ -397,6 +514,7 @@ void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int fre
     int n_sub = (int)(s->dt / s->substep + 0.5); /* a whole number (scn_validate) */
     arm_trig_t t0, t1;
     arm_state_t cur = *st;
+    clear_map_t *m = free_arm ? NULL : clear_map_of(s);
     trig_of(cur.th, &t0);
     for (int k = 0; k < n_sub; k++) {
         arm_state_t prev = cur;
@@ -404,7 +522,7 @@ void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int fre
             rk4_trig(ARM_MODEL_RIGID, &cur, ts, s->substep, &t0, &t1);
         else
             rk4_trig(ARM_MODEL_PAPER, &cur, ts, s->substep, &t0, &t1);
-        if (!free_arm && check_substep(s, &prev, &cur, &t0, &t1, st, ev))
+        if (!free_arm && check_substep(s, m, &prev, &cur, &t0, &t1, st, ev))
             return;
         t0 = t1;
     }
