@@ -211,7 +211,10 @@ static void drain(fio_file_t *f)
 void fio_put(fio_file_t *f, const void *p, size_t n)
 {
     const char *b = p;
-    f->crc = ctrl_crc32(f->crc, p, n);
+    /* only the log's CRC is recorded (a checkpoint's run record): the tables' own is
+     * in their bytes already, and the CRC costs more than the writing */
+    if (f->mode == FIO_APPEND)
+        f->crc = ctrl_crc32(f->crc, p, n);
     f->bytes += n;
     while (n > 0) {
         if (f->n == sizeof f->buf)

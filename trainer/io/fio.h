@@ -45,7 +45,8 @@ typedef struct {
     char path[IO_PATH_MAX];  /* the file's name */
     char tmp[IO_PATH_MAX];   /* FIO_ATOMIC: the temporary file (PATH.tmp.PID) */
     uint64_t bytes;          /* bytes given to the file since it was opened */
-    uint32_t crc;            /* CRC-32 of those bytes */
+    uint32_t crc;            /* FIO_APPEND: CRC-32 of those bytes (the log's, which a
+                                checkpoint records); FIO_ATOMIC: 0 (not needed) */
     size_t n;                /* bytes in buf */
     char buf[16384];         /* not yet written */
 } fio_file_t;
