@@ -132,11 +132,11 @@ double arm_energy(arm_model_t model, const arm_state_t *s)
     return M11 * a * a + 2.0 * M12 * c2 * a * b + M22 * b * b + v;
 }
 
-/* One RK4 step from *st, whose trig is *t0; leaves the end state's trig in *t1.
- * The stages' and the end's trig are t0 shifted by their angle steps (trig_shift).
- * Inlined where the model is a constant, so that no stage tests it. */
-static RLARM_ALWAYS_INLINE void rk4_trig(arm_model_t model, arm_state_t *st, const double tau[2], double h,
-                     const arm_trig_t *t0, arm_trig_t *t1)
+/* One RK4 step from *st, whose trig is *t0. The stages' trig is t0 shifted by
+ * their angle steps (trig_shift); the end's is trig_end's. Inlined where the model
+ * is a constant, so that no stage tests it. */
+static RLARM_ALWAYS_INLINE void rk4_trig(arm_model_t model, arm_state_t *st, const double tau[2],
+                                         double h, const arm_trig_t *t0)
 {
     double k1[2], k2[2], k3[2], k4[2], d[2], v2[2], v3[2], v4[2];
     double hh = 0.5 * h;
@@ -161,20 +161,26 @@ static RLARM_ALWAYS_INLINE void rk4_trig(arm_model_t model, arm_state_t *st, con
     }
     trig_shift(t0, st->th, d, &t);
     accel_trig(model, &t, v4, tau, k4);
-    const double th0[2] = {st->th[0], st->th[1]};
     for (int j = 0; j < 2; j++) {
         st->th[j] += h / 6.0 * (st->thd[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]);
         st->thd[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        d[j] = st->th[j] - th0[j]; /* the step as stored, so t1 is the trig of st->th */
     }
-    trig_shift(t0, th0, d, t1);
+}
+
+/* The trig of cur's angles from tp, that of prev's: tp shifted by the step as
+ * stored. */
+static RLARM_ALWAYS_INLINE void trig_end(const arm_trig_t *tp, const arm_state_t *prev,
+                                         const arm_state_t *cur, arm_trig_t *tc)
+{
+    const double d[2] = {cur->th[0] - prev->th[0], cur->th[1] - prev->th[1]};
+    trig_shift(tp, prev->th, d, tc);
 }
 
 void arm_rk4(arm_model_t model, arm_state_t *s, const double tau[2], double h)
 {
-    arm_trig_t t0, t1;
+    arm_trig_t t0;
     trig_of(s->th, &t0);
-    rk4_trig(model, s, tau, h, &t0, &t1);
+    rk4_trig(model, s, tau, h, &t0);
 }
 
 /* Elbow and tip from the trig of the joint angles (phi = th1 - th2). */
@@ -463,14 +469,12 @@ static int clear_by_map(clear_map_t *m, const scenario_t *s, const arm_state_t *
 }
 
 /* Checks the substep prev -> cur (trig tp and tc) at evenly spaced points,
- * configurations and rates interpolated linearly, in time order, unless the map m
- * rules them out. 1 when an event ended the step (then *st and *ev are set), else 0. */
-static int check_substep(const scenario_t *s, clear_map_t *m, const arm_state_t *prev,
-                         const arm_state_t *cur, const arm_trig_t *tp, const arm_trig_t *tc,
-                         arm_state_t *st, rl_event_t *ev)
+ * configurations and rates interpolated linearly, in time order. 1 when an event
+ * ended the step (then *st and *ev are set), else 0. */
+static int check_substep(const scenario_t *s, const arm_state_t *prev, const arm_state_t *cur,
+                         const arm_trig_t *tp, const arm_trig_t *tc, arm_state_t *st,
+                         rl_event_t *ev)
 {
-    if (clear_by_map(m, s, prev, cur))
-        return 0;
     double b1, b2;
     motion_bounds(prev, cur, &b1, &b2);
     int n = geom_checks(s, b2);
@@ -519,10 +523,17 @@ void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int fre
     for (int k = 0; k < n_sub; k++) {
         arm_state_t prev = cur;
         if (s->model == ARM_MODEL_RIGID)
-            rk4_trig(ARM_MODEL_RIGID, &cur, ts, s->substep, &t0, &t1);
+            rk4_trig(ARM_MODEL_RIGID, &cur, ts, s->substep, &t0);
         else
-            rk4_trig(ARM_MODEL_PAPER, &cur, ts, s->substep, &t0, &t1);
-        if (!free_arm && check_substep(s, m, &prev, &cur, &t0, &t1, st, ev))
+            rk4_trig(ARM_MODEL_PAPER, &cur, ts, s->substep, &t0);
+        const int clear = free_arm || clear_by_map(m, s, &prev, &cur);
+        const int more = k + 1 < n_sub;
+        /* the end's trig: the next substep's start and the checks'; the last
+         * substep of a clear step needs none (the next step starts from trig_of) */
+        if (!more && clear)
+            break;
+        trig_end(&t0, &prev, &cur, &t1);
+        if (!clear && check_substep(s, &prev, &cur, &t0, &t1, st, ev))
             return;
         t0 = t1;
     }
