@@ -47,11 +47,11 @@ static uint32_t fine_cell(const cmac_layout_t *L, int i, float x)
 {
     const float u = (x - L->lo[i]) * L->scale[i];
     const uint32_t top = L->q[i] * (uint32_t)RLARM_CMAC_K - 1u;
-    if (!(u >= 1.0f))
-        return 0;
-    if (u >= (float)top)
-        return top;
-    return (uint32_t)u;
+    /* selects, not branches, so that the inputs go through in vector lanes: u
+     * below 1 truncates to 0 as the 0 it is replaced by, and top (< 2^18) is exact
+     * in a float */
+    const float lo = u >= 1.0f ? u : 0.0f;
+    return (uint32_t)(lo < (float)top ? lo : (float)top);
 }
 
 void cmac_tiles(const cmac_layout_t *L, const float x[RLARM_INPUTS],
