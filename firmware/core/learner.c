@@ -81,14 +81,20 @@ void learner_reset(learner_t *l)
 void learner_eligibility(const float out[RLARM_FUNCS], const float tau[RLARM_JOINTS],
                          float e[2 * RLARM_JOINTS])
 {
+    /* the 2J quotients as one loop over lanes: one vector division */
+    float num[2 * RLARM_JOINTS], den[2 * RLARM_JOINTS];
     for (int j = 0; j < RLARM_JOINTS; j++) {
         const float mu = out[RLARM_F_MU(j)];
         const float sigma = out[RLARM_F_SIGMA(j)];
         const float d = tau[j] - mu;
         const float s2 = sigma * sigma;
-        e[j] = d / s2;                                  /* d ln g / d mu    (eq. 9) */
-        e[RLARM_JOINTS + j] = (d * d - s2) / (s2 * sigma); /* d ln g / d sigma */
+        num[j] = d; /* d ln g / d mu = d / s2    (eq. 9) */
+        den[j] = s2;
+        num[RLARM_JOINTS + j] = d * d - s2; /* d ln g / d sigma = (d^2 - s2) / (s2 sigma) */
+        den[RLARM_JOINTS + j] = s2 * sigma;
     }
+    for (int i = 0; i < 2 * RLARM_JOINTS; i++)
+        e[i] = num[i] / den[i];
 }
 
 void learner_act(const float out[RLARM_FUNCS], prng_t *g, float tau[RLARM_JOINTS],
