@@ -43,6 +43,11 @@ INC      := -Iinclude -Itrainer
 # The host builds the controller with on-line learning (one struct layout for every
 # host object); the MCU images choose per image (firmware/firmware.mk).
 HOST_CFLAGS = $(CFLAGS) $(FPFLAGS) -DRLARM_CTRL_LEARN=1 -D_POSIX_C_SOURCE=200809L -MMD -MP
+# build/rlarm is linked with link-time optimization: the core's small functions (agent,
+# learner, CMAC, PRNG, reward) inline into the trial loop across files (measured:
+# about 2% of the training loop's CPU time). Fat objects, so that the tests link the
+# same objects without it. Same floating-point operations (FPFLAGS at the link too).
+HOST_LTO := -flto=auto -ffat-lto-objects
 
 CORE_SRC    := $(wildcard firmware/core/*.c)
 CTRL_SRC    := $(wildcard firmware/ctrl/*.c)
@@ -81,18 +86,18 @@ deps-check:
 
 $(BUILD)/host/firmware/%.o: firmware/%.c Makefile | deps-build
 	@mkdir -p $(dir $@)
-	$(CC) $(CORE_WARN) $(HOST_CFLAGS) $(FW_INC) -c $< -o $@
+	$(CC) $(CORE_WARN) $(HOST_CFLAGS) $(HOST_LTO) $(FW_INC) -c $< -o $@
 
 $(BUILD)/host/trainer/%.o: trainer/%.c Makefile | deps-build
 	@mkdir -p $(dir $@)
-	$(CC) $(call trainer_warn,$<) $(HOST_CFLAGS) $(INC) -c $< -o $@
+	$(CC) $(call trainer_warn,$<) $(HOST_CFLAGS) $(HOST_LTO) $(INC) -c $< -o $@
 
 $(BUILD)/host/tests/%.o: tests/%.c Makefile $(BUILD)/suites.inc | deps-check
 	@mkdir -p $(dir $@)
 	$(CC) $(WARN) $(TEST_WARN) $(HOST_CFLAGS) $(INC) -I$(BUILD) $$(pkg-config --cflags check) -c $< -o $@
 
 $(BUILD)/rlarm: $(MAIN_O) $(TRAINER_O) $(CORE_O)
-	$(CC) $(CFLAGS) $^ -o $@ -lm
+	$(CC) $(CFLAGS) $(FPFLAGS) $(HOST_LTO) $^ -o $@ -lm
 
 # The test runner calls <name>_suite() for every tests/check_<name>.c.
 $(BUILD)/suites.inc: $(TEST_SRC) Makefile
