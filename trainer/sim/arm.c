@@ -15,7 +15,6 @@
 #include "sim/arm.h"
 
 #include <math.h>
-#include <stddef.h>
 #include <string.h>
 #include "sim/geom.h"
 #include "sim/trig.h"
@@ -330,18 +329,20 @@ static void motion_bounds(const arm_state_t *a, const arm_state_t *b, double *b_
     *b_link2 = *b_link1 + ARM_L2 * fabs(dphi);
 }
 
-/* 1 when no link point and no tip that moves at most b1 (link 1) and b2 (link 2,
- * tip) from the configuration of trig t can touch an obstacle or come within tol of
- * D: a point that moves at most b can only enter an obstacle if it starts inside
- * the obstacle grown by b, and the tip can only come within tol of D if it starts
- * within tol + b. */
-static int reach_clear(const scenario_t *s, const arm_trig_t *t, double b1, double b2)
+/* 1 when no tip within b of tip can come within tol of D. */
+static int dest_clear(const scenario_t *s, const double tip[2], double b)
 {
-    double elbow[2], tip[2];
-    fk_trig(t, elbow, tip);
-    double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1], reach = s->tol + b2;
-    if (dx * dx + dy * dy <= reach * reach)
-        return 0;
+    double dx = tip[0] - s->dest[0], dy = tip[1] - s->dest[1], reach = s->tol + b;
+    return dx * dx + dy * dy > reach * reach;
+}
+
+/* 1 when no point of link 1 that moves at most b1 and no point of link 2 that moves
+ * at most b2 from the configuration of elbow and tip can touch an obstacle: a point
+ * that moves at most b can only enter an obstacle if it starts inside the obstacle
+ * grown by b. */
+static int obstacles_clear(const scenario_t *s, const double elbow[2], const double tip[2],
+                           double b1, double b2)
+{
     const geom_seg_t l1 = geom_seg_of(shoulder, elbow), l2 = geom_seg_of(elbow, tip);
     for (int k = 0; k < s->n_obstacles; k++) {
         scn_rect_t g1 = geom_grown(&s->obs[k], b1), g2 = geom_grown(&s->obs[k], b2);
@@ -349,6 +350,15 @@ static int reach_clear(const scenario_t *s, const arm_trig_t *t, double b1, doub
             return 0;
     }
     return 1;
+}
+
+/* 1 when no link point and no tip that moves at most b1 (link 1) and b2 (link 2,
+ * tip) from the configuration of trig t can touch an obstacle or come within tol of D. */
+static int reach_clear(const scenario_t *s, const arm_trig_t *t, double b1, double b2)
+{
+    double elbow[2], tip[2];
+    fk_trig(t, elbow, tip);
+    return dest_clear(s, tip, b2) && obstacles_clear(s, elbow, tip, b1, b2);
 }
 
 /* 1 when no configuration after prev (trig tp) up to cur can hold an event, so the
@@ -368,17 +378,21 @@ static int sweep_clear(const scenario_t *s, const arm_state_t *cur, const arm_tr
 
 /* The clearance map: an exact broad phase in front of the checks of a substep.
  * The joint box is cut into CLEAR_N x CLEAR_N cells; a cell of level k > 0 holds
- * no event within clear_margin[k] rad (in each joint) of itself: both joints
- * strictly inside their limits, no link touching an obstacle, the tip farther than
- * tol from D. A substep that ends in a cell of level k with neither joint moved more
- * than clear_margin[k] has all its configurations, the interpolated checks' too,
- * within that margin of its end: every check would pass, so none is made, and
- * nothing they could find changes. A cell's level is worked out when a substep
- * first ends in it (reach_clear at its centre with the bounds of the whole grown
- * cell, plus 1e-9 for rounding: the checks' trig is within about 1e-15 of the true
- * one); the map starts again empty when the scenario's limits, destination or
- * obstacles differ from the ones it holds. Most substeps of training end far from
- * every obstacle and from D (measured: 80% of those of case2's training are skipped). */
+ * no collision within clear_margin[k] rad (in each joint) of itself: both joints
+ * strictly inside their limits, no link touching an obstacle. A substep that ends in
+ * a cell of level k with neither joint moved more than clear_margin[k] has all its
+ * configurations, the interpolated checks' too, within that margin of its end: no
+ * check could find a collision. Arrival is ruled out per substep instead (the tip
+ * at its start farther than tol + the motion's bound from D), so that the map does
+ * not depend on D: the goal preset draws a new D every trial, and a map keyed on D
+ * would start again every trial (measured: 25% slower training). With both, every
+ * check would pass, so none is made, and nothing they could find changes. A cell's
+ * level is worked out when a substep first ends in it (obstacles_clear at its centre
+ * with the bounds of the whole grown cell, plus 1e-9 for rounding: the checks' trig
+ * is within about 1e-15 of the true one); the map starts again empty when the
+ * scenario's limits or obstacles differ from the ones it holds. Most substeps of
+ * training end far from every obstacle and from D (measured: 80% of those of
+ * case2's training are skipped). */
 #define CLEAR_N 128
 #define CLEAR_LEVELS 15
 #define CLEAR_UNKNOWN 0xffu
@@ -388,36 +402,34 @@ static const double clear_margin[CLEAR_LEVELS] = {-1.0,  0.005, 0.007, 0.01, 0.0
                                                   0.02,  0.028, 0.04,  0.057, 0.08,
                                                   0.11,  0.16,  0.23,  0.32, 0.45};
 
-/* The scenario's fields from th_min to obs[n_obstacles - 1], the limits, D, tol and
- * the obstacles among them: the map belongs to these bytes. */
-#define CLEAR_KEY_AT offsetof(scenario_t, th_min)
-#define CLEAR_KEY_MAX \
-    (offsetof(scenario_t, obs) + SCN_MAX_OBSTACLES * sizeof(scn_rect_t) - CLEAR_KEY_AT)
-
 typedef struct {
-    unsigned char key[CLEAR_KEY_MAX];       /* the bytes of the scenario it belongs to */
-    size_t key_len;                         /* how many of them; 0 until the first use */
+    double lim[4];                          /* the limits it belongs to: th_min, th_max */
+    int n_obstacles;                        /* and the obstacles; -1 until the first use */
+    scn_rect_t obs[SCN_MAX_OBSTACLES];
     double width[2], inv_width[2];          /* cell width per joint, rad, and 1 / it */
     unsigned char level[CLEAR_N * CLEAR_N]; /* each cell's level or CLEAR_UNKNOWN, th1 slowest */
 } clear_map_t;
 
 /* File scope: arm_step's callers keep no state for it (one thread, as cspace.c). */
-static clear_map_t clear_map;
+static clear_map_t clear_map = {.n_obstacles = -1};
 
-/* The map of s: clear_map, emptied first if it belonged to another geometry (one
- * memcmp per control step); NULL for a scenario with an impossible obstacle count. */
+/* The map of s: clear_map, emptied first if it belonged to other limits or
+ * obstacles (a few compares per control step); NULL for a scenario with an
+ * impossible obstacle count. */
 static clear_map_t *clear_map_of(const scenario_t *s)
 {
     clear_map_t *m = &clear_map;
     if (s->n_obstacles < 0 || s->n_obstacles > SCN_MAX_OBSTACLES)
         return NULL;
-    const unsigned char *key = (const unsigned char *)s + CLEAR_KEY_AT;
-    const size_t n = (size_t)s->n_obstacles, len = offsetof(scenario_t, obs) - CLEAR_KEY_AT +
-                                                   n * sizeof(scn_rect_t);
-    if (len == m->key_len && memcmp(m->key, key, len) == 0)
+    const size_t obs_bytes = (size_t)s->n_obstacles * sizeof(scn_rect_t);
+    if (m->n_obstacles == s->n_obstacles && memcmp(m->lim, s->th_min, sizeof s->th_min) == 0 &&
+        memcmp(m->lim + 2, s->th_max, sizeof s->th_max) == 0 &&
+        memcmp(m->obs, s->obs, obs_bytes) == 0)
         return m;
-    memcpy(m->key, key, len);
-    m->key_len = len;
+    memcpy(m->lim, s->th_min, sizeof s->th_min);
+    memcpy(m->lim + 2, s->th_max, sizeof s->th_max);
+    m->n_obstacles = s->n_obstacles;
+    memcpy(m->obs, s->obs, obs_bytes);
     for (int j = 0; j < 2; j++) {
         m->width[j] = (s->th_max[j] - s->th_min[j]) / CLEAR_N;
         m->inv_width[j] = 1.0 / m->width[j];
@@ -432,7 +444,9 @@ static unsigned clear_level(const clear_map_t *m, const scenario_t *s, int i0, i
     const double c[2] = {s->th_min[0] + (i0 + 0.5) * m->width[0],
                          s->th_min[1] + (i1 + 0.5) * m->width[1]};
     arm_trig_t t;
+    double elbow[2], tip[2];
     trig_of(c, &t);
+    fk_trig(&t, elbow, tip);
     unsigned k = 0;
     while (k + 1 < CLEAR_LEVELS) {
         double r[2];
@@ -443,16 +457,24 @@ static unsigned clear_level(const clear_map_t *m, const scenario_t *s, int i0, i
         }
         /* link 1 moves at most l1 r1, link 2 and the tip l1 r1 + l2 (r1 + r2) */
         const double b1 = ARM_L1 * r[0] + CLEAR_EPS, b2 = b1 + ARM_L2 * (r[0] + r[1]);
-        if (!inside || !reach_clear(s, &t, b1, b2))
+        if (!inside || !obstacles_clear(s, elbow, tip, b1, b2))
             break;
         k++;
     }
     return k;
 }
 
-/* 1 when the map m (may be NULL) rules out every event of the substep prev -> cur. */
-static int clear_by_map(clear_map_t *m, const scenario_t *s, const arm_state_t *prev,
-                        const arm_state_t *cur)
+/* The larger joint move of the substep prev -> cur, rad. */
+static double max_move(const arm_state_t *prev, const arm_state_t *cur)
+{
+    const double d0 = fabs(cur->th[0] - prev->th[0]), d1 = fabs(cur->th[1] - prev->th[1]);
+    return d0 > d1 ? d0 : d1;
+}
+
+/* 1 when the map m (may be NULL) rules out every collision of a substep that ends
+ * at cur and moved each joint at most move rad. */
+static int clear_by_map(clear_map_t *m, const scenario_t *s, const arm_state_t *cur,
+                        double move)
 {
     if (m == NULL)
         return 0;
@@ -464,8 +486,7 @@ static int clear_by_map(clear_map_t *m, const scenario_t *s, const arm_state_t *
     unsigned char *lv = &m->level[i0 * CLEAR_N + i1];
     if (*lv == CLEAR_UNKNOWN)
         *lv = (unsigned char)clear_level(m, s, i0, i1);
-    const double d0 = fabs(cur->th[0] - prev->th[0]), d1 = fabs(cur->th[1] - prev->th[1]);
-    return (d0 > d1 ? d0 : d1) <= clear_margin[*lv];
+    return move <= clear_margin[*lv];
 }
 
 /* Checks the substep prev -> cur (trig tp and tc) at evenly spaced points,
@@ -520,13 +541,22 @@ void arm_step(const scenario_t *s, arm_state_t *st, const double tau[2], int fre
     arm_state_t cur = *st;
     clear_map_t *m = free_arm ? NULL : clear_map_of(s);
     trig_of(cur.th, &t0);
+    /* Arrival, for the substeps the map clears: every configuration their checks
+     * would look at lies within `moved` rad per joint of the step's start (the sum of
+     * the substeps' largest joint moves), so its tip within (l1 + 2 l2) moved of the
+     * start's tip (link 2's angle phi = th1 - th2 moves at most 2 moved). */
+    double moved = 0.0, elbow0[2], tip0[2];
+    fk_trig(&t0, elbow0, tip0);
     for (int k = 0; k < n_sub; k++) {
         arm_state_t prev = cur;
         if (s->model == ARM_MODEL_RIGID)
             rk4_trig(ARM_MODEL_RIGID, &cur, ts, s->substep, &t0);
         else
             rk4_trig(ARM_MODEL_PAPER, &cur, ts, s->substep, &t0);
-        const int clear = free_arm || clear_by_map(m, s, &prev, &cur);
+        const double move = max_move(&prev, &cur);
+        moved += move;
+        const int clear = free_arm || (clear_by_map(m, s, &cur, move) &&
+                                       dest_clear(s, tip0, (ARM_L1 + 2.0 * ARM_L2) * moved + CLEAR_EPS));
         const int more = k + 1 < n_sub;
         /* the end's trig: the next substep's start and the checks'; the last
          * substep of a clear step needs none (the next step starts from trig_of) */
