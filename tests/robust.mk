@@ -1,6 +1,7 @@
 # robust.mk - robustness (issue 5); included by the top-level Makefile.
 #
 #   make check-asan         the unit tests built with ASan + UBSan into build/asan/ and run
+#   make check-asan-builds  check-3link and check-goal the same way, in build/asan-builds/
 #   make check-valgrind     valgrind on a short train, a resume, an eval and a refused file
 #   make check-kill         tests/kill_resume.sh: SIGKILL at seeded moments + resume, and
 #                           SIGINT + resume, against an uninterrupted run
@@ -10,11 +11,11 @@
 #   make fuzz               the libFuzzer targets, FUZZ_SECONDS (60) each; new crashes land
 #                           in build/fuzz/crash-*: copy them to tests/fuzz/corpus/<target>/
 #
-# The first five are part of `make check`; CI also runs `make fuzz`.
+# The first six are part of `make check`; CI also runs `make fuzz`.
 
-.PHONY: check-asan check-valgrind check-kill check-static check-fuzz-corpus fuzz deps-fuzz
+.PHONY: check-asan check-asan-builds check-valgrind check-kill check-static check-fuzz-corpus fuzz deps-fuzz
 
-CHECK_EXTRA += check-asan check-valgrind check-kill check-static check-fuzz-corpus
+CHECK_EXTRA += check-asan check-asan-builds check-valgrind check-kill check-static check-fuzz-corpus
 
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 ASAN_DIR := $(BUILD)/asan
@@ -43,8 +44,15 @@ $(ASAN_DIR)/run_tests: $(ASAN_TEST_O) $(ASAN_LIB_O)
 	$(CC) $(CFLAGS) $(SAN) $^ -o $@ $$(pkg-config --libs check) -lm
 
 check-asan: $(ASAN_DIR)/run_tests
-	CK_FORK=no ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-	    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ./$(ASAN_DIR)/run_tests
+	$(ASAN_ENV) ./$(ASAN_DIR)/run_tests
+
+# The three-link and goal builds' own tests (check-3link, check-goal: unit tests, a
+# short training, a resume) with the same sanitizers, in a build folder of their own.
+ASAN_ENV := CK_FORK=no ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+            UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+check-asan-builds: | deps-check
+	$(ASAN_ENV) $(MAKE) --no-print-directory BUILD=$(ASAN_DIR)-builds \
+	    CFLAGS="-O1 -g $(SAN)" HOST_LTO= check-3link check-goal
 
 # ---- valgrind -------------------------------------------------------------------
 VG     := valgrind -q --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite

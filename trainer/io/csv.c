@@ -356,7 +356,7 @@ int csv_eval_read(const char *path, eval_start_t *st, eval_result_t *res, int ma
         memset(e->name, 0, sizeof e->name);
         memcpy(e->name, name, len);
         for (int j = 0; j < RLARM_JOINTS; j++) {
-            char col[16];
+            char col[24]; /* "theta" and any int */
             snprintf(col, sizeof col, "theta%d", j + 1);
             if (rd_double(&r, col, 0, &e->th[j]) != 0)
                 return rd_close(&r, -1);

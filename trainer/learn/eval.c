@@ -115,6 +115,10 @@ static int grid_dest_ok(const scenario_t *s, const double d[2])
     return 0;
 }
 
+/* The grid pairs' names, "dCCC_K", fit the 15 characters of a start's name. */
+RLARM_STATIC_ASSERT(EVAL_GOAL_GRID_N * EVAL_GOAL_GRID_N <= 1000 && EVAL_GOAL_GRID_STARTS <= 10,
+                    grid_names_fit);
+
 int eval_goal_pairs(const scenario_t *s, cspace_t *map, int jump, eval_start_t *out, int max,
                     int *n_pairs)
 {
@@ -145,7 +149,9 @@ int eval_goal_pairs(const scenario_t *s, cspace_t *map, int jump, eval_start_t *
         if (!grid_dest_ok(s, d))
             continue;
         for (int k = 0; k < EVAL_GOAL_GRID_STARTS; k++) {
-            snprintf(name, sizeof name, "d%03d_%d", c, k);
+            /* c < 1000 and k < 10 (asserted at file scope): the modulo only tells the
+             * compiler that the name fits */
+            snprintf(name, sizeof name, "d%03u_%u", (unsigned)c % 1000u, (unsigned)k % 10u);
             n = add_pair(s, map, &g, d, name, out, n, max);
         }
     }
