@@ -9,6 +9,14 @@
  * come from the header tools/rlarm_export.py generates and live in flash.
  *
  * One greedy step, tau_j = mu_j(x) (the paper's policy without exploration):
+ *   0. (goal builds, RLARM_GOAL_INPUTS = 2) ctrl_step takes the RLARM_STATE joint
+ *      readings; the CMAC input x is those followed by the goal inputs that
+ *      goal_inputs (rlarm_goal.h) computes from the angles, the tables' goal
+ *      geometry and the destination of the latest successful ctrl_set_dest: the
+ *      trainer's function, so host and MCU form the same input bits. Steps 1 and 5
+ *      check the joint readings only; the goal inputs are finite and inside the
+ *      box ctrl_init checked (|D_i| <= dest_max, the tip within the links' reach).
+ *      Until a destination is set, every step faults (CTRL_FAULT_NODEST).
  *   1. validate x: every input finite; angle j in [th_min_j, th_max_j] (the joint
  *      box plus a margin), |rate j| <= rate_max; exactly, in float arithmetic,
  *      |x_i - mid_i| <= half_i with mid = (lo + hi) / 2, half = (hi - lo) / 2 of
@@ -27,7 +35,8 @@
  *                        cmac_read starts from 0.0f, which differs only when all K
  *                        weights are -0: -0 here, +0 there);
  *        int16 tables:   mu_j = (float)(sum of the K int16 values as int32) * scale_j
- *                        (an exact integer sum, one rounding).
+ *                        (an exact integer sum, one rounding);
+ *        int8 tables:    the same with int8 values.
  *   4. tau_j = mu_j saturated to [-torque_max, +torque_max]; a non-finite mu_j
  *      (a corrupted table) gives tau = 0 and CTRL_FAULT_TABLE. One integer compare
  *      of the sum's bits finds all three cases; a step that saturates or faults
@@ -46,12 +55,15 @@
  * exported format's path. Its ctrl_init derives the layout from the descriptor
  * as the host does and refuses (CTRL_E_BUILD) one that is not the compiled-in one.
  *
- * Int16 quantization (tools/rlarm_export.py and any C re-quantization agree on
- * every integer; all in IEEE double):
- *   scale = max_cell |w| / 32767   (1.0 when the table is all zero)
- *   q     = sign(w) * floor(|w| / scale + 0.5), saturated to [-32767, 32767]
+ * Int16 and int8 quantization (tools/rlarm_export.py and any C re-quantization
+ * agree on every integer; all in IEEE double), with M = 32767 (int16) or 127 (int8):
+ *   scale = max_cell |w| / M   (1.0 when the table is all zero)
+ *   q     = sign(w) * floor(|w| / scale + 0.5), saturated to [-M, M]
  *   the descriptor's scale is (float)scale; dequantized w' = q * scale, so
  *   |w - w'| <= scale / 2 per weight and <= K * scale / 2 per function output.
+ *   The sum of K <= 64 such integers is below 2^24: exact in float, so the step's
+ *   mu is (float)(sum) * scale, one rounding, on every target, and so is the host's
+ *   evaluation of the dequantized table when it sums the integers the same way.
  *
  * On-line learning (compile with -DRLARM_CTRL_LEARN=1): ctrl_learn_init copies the
  * tables into a caller-owned RAM table of float weights, cell-major as the core
@@ -66,6 +78,7 @@
 #include <stdint.h>
 #include "rlarm_config.h"
 #include "rlarm_cmac.h"
+#include "rlarm_goal.h"
 #include "rlarm_super.h"
 
 #ifndef RLARM_CTRL_LEARN
@@ -83,7 +96,7 @@
 
 /* Version of the descriptor the generated headers fill; a header of another
  * version stops the build with #error. */
-#define CTRL_TABLES_VERSION 2
+#define CTRL_TABLES_VERSION 3
 
 /* Default sensor and actuator limits of the default scenario (PAPER-NOTES): the
  * joint box pi/4..7pi/4, -3pi/4..3pi/4 rad widened by a margin, a rate bound well
@@ -106,10 +119,17 @@
 #ifndef RLARM_CTRL_TORQUE_MAX
 #define RLARM_CTRL_TORQUE_MAX 20.0f /* Nm */
 #endif
+/* Goal builds: the largest accepted |D_x| and |D_y| of a destination, m (the
+ * two-link arm reaches 0.6 m from the shoulder; a destination beyond its reach
+ * is accepted and simply not reached). */
+#ifndef RLARM_CTRL_DEST_MAX
+#define RLARM_CTRL_DEST_MAX 1.0f
+#endif
 
 /* Number formats of the tables. */
 #define CTRL_FMT_F32 0u /* float32 weights */
 #define CTRL_FMT_I16 1u /* int16 weights with a per-table scale */
+#define CTRL_FMT_I8 2u  /* int8 weights with a per-table scale */
 
 /* Status codes: 0 for success, negative for errors. */
 #define CTRL_OK 0
@@ -125,6 +145,9 @@
                               flash (or tables edited after export) */
 #define CTRL_E_BUILD (-7)  /* a firmware built for a fixed layout (RLARM_CTRL_FIXED) was given
                               tables of another layout or format */
+#define CTRL_E_GOAL (-8)   /* goal build: the tables' goal geometry is refused by
+                              goal_geom_check (rlarm_goal.h) */
+#define CTRL_E_DEST (-9)   /* ctrl_set_dest: a coordinate not finite or beyond +/- dest_max */
 
 /* Fault flags of one step (ORed; 0 = a good step). A step with any flag outputs 0 Nm. */
 #define CTRL_FAULT_NONFINITE 0x1u /* some input is NaN or infinite */
@@ -132,6 +155,7 @@
 #define CTRL_FAULT_TABLE 0x4u     /* a table gave a non-finite (or, int16, overflowing) torque */
 #define CTRL_FAULT_SENSOR 0x8u    /* the sensor supervisor has latched (rlarm_super.h):
                                      every step until ctrl_reset */
+#define CTRL_FAULT_NODEST 0x10u   /* goal build: no destination set yet (ctrl_set_dest) */
 
 /* Trained tables, as compiled in (flash) or loaded (host). Read-only. */
 typedef struct {
@@ -141,14 +165,18 @@ typedef struct {
     uint32_t q[RLARM_INPUTS];             /* resolution elements of input i */
     uint32_t size;                        /* cells per function table */
     uint32_t hashed;                      /* 1 when hashed (must match the layout) */
-    uint32_t format;                      /* CTRL_FMT_F32 or CTRL_FMT_I16 */
+    uint32_t format;                      /* CTRL_FMT_F32, CTRL_FMT_I16 or CTRL_FMT_I8 */
     const float *f32[RLARM_FUNCS];        /* per function f (RLARM_F_*): size floats, or NULL */
     const int16_t *i16[RLARM_FUNCS];      /* per function f: size int16, or NULL */
-    float scale[RLARM_FUNCS];             /* int16: value of one unit of function f's table */
+    const int8_t *i8[RLARM_FUNCS];        /* per function f: size int8, or NULL */
+    float scale[RLARM_FUNCS];             /* int16, int8: value of one unit of function f's table */
     float dt;                             /* s: the control period the tables were trained
                                              for; ctrl_step must be called every dt */
     uint32_t crc32;                       /* ctrl_tables_crc32 of the arrays, checked by
                                              ctrl_init */
+#if RLARM_GOAL_INPUTS > 0
+    goal_geom_t goal;                     /* how the goal inputs are made (rlarm_goal.h) */
+#endif
 } ctrl_tables_t;
 
 /* What the controller accepts and outputs. */
@@ -157,6 +185,9 @@ typedef struct {
     float th_max[RLARM_JOINTS]; /* highest accepted angle of joint j, rad */
     float rate_max;             /* largest accepted |rate|, rad/s */
     float torque_max;           /* output saturation, Nm */
+#if RLARM_GOAL_INPUTS > 0
+    float dest_max;             /* largest accepted |D_x|, |D_y| of a destination, m */
+#endif
 } ctrl_limits_t;
 
 /* The layout as the step uses it, two inputs per 32-bit word: input 2p in the low
@@ -173,7 +204,7 @@ typedef struct {
     uint32_t kcells;                      /* K * cells of one tiling (direct; 0 when hashed) */
     uint32_t mask;                        /* size - 1 (hashed; 0 when direct) */
     uint32_t hashed;                      /* 1 when hashed */
-    uint32_t format;                      /* CTRL_FMT_F32 or CTRL_FMT_I16 */
+    uint32_t format;                      /* CTRL_FMT_* */
 } ctrl_fast_t;
 
 /* The controller; the caller owns it and the tables it points to. */
@@ -181,15 +212,21 @@ typedef struct {
     cmac_layout_t layout;     /* the CMAC, from the descriptor */
     ctrl_fast_t fast;         /* the step's packed layout, from the descriptor */
     const ctrl_tables_t *tab; /* the tables */
-    const void *mu[RLARM_JOINTS];   /* the mu table of joint j (float or int16, as tab->format) */
-    float mu_scale[RLARM_JOINTS];   /* int16: the value of one unit of mu_j's table */
+    const void *mu[RLARM_JOINTS];   /* the mu table of joint j (float, int16 or int8, as tab->format) */
+    float mu_scale[RLARM_JOINTS];   /* int16, int8: the value of one unit of mu_j's table */
     ctrl_limits_t lim;        /* limits, checked */
-    float in_lo[RLARM_INPUTS]; /* accepted lower bound of input i (from lim) */
-    float in_hi[RLARM_INPUTS]; /* accepted upper bound of input i (from lim) */
-    float in_mid[RLARM_INPUTS];    /* (in_lo + in_hi) / 2: centre of the accepted range */
-    uint32_t in_half2[RLARM_INPUTS]; /* bits of (in_hi - in_lo) / 2, the half-width, shifted left by 1 */
+    float in_lo[RLARM_INPUTS]; /* accepted lower bound of input i (from lim; goal inputs:
+                                  the bound of every value they can take) */
+    float in_hi[RLARM_INPUTS]; /* accepted upper bound of input i (as in_lo) */
+    float in_mid[RLARM_STATE];    /* (in_lo + in_hi) / 2: centre of the accepted range */
+    uint32_t in_half2[RLARM_STATE]; /* bits of (in_hi - in_lo) / 2, the half-width, shifted left by 1 */
     uint32_t tmax2;             /* bits of torque_max shifted left by 1 */
-    uint32_t path;              /* fast path of the step: bit 0 int16, bit 1 hashed */
+    uint32_t path;              /* fast path of the step: the CTRL_FMT_*, plus 4 when hashed */
+#if RLARM_GOAL_INPUTS > 0
+    goal_geom_t goal;         /* the tables' goal geometry, checked */
+    float dest[2];            /* the destination D, m (ctrl_set_dest) */
+    uint32_t have_dest;       /* 1 once ctrl_set_dest has accepted one */
+#endif
     uint32_t steps;           /* steps since reset */
     uint32_t faults;          /* faulted steps since reset */
     uint32_t last_fault;      /* CTRL_FAULT_* flags of the latest step */
@@ -205,10 +242,11 @@ typedef struct {
  * from crc (start with 0); crc32("123456789") = 0xCBF43926. */
 uint32_t ctrl_crc32(uint32_t crc, const void *data, size_t n);
 
-/* The CRC-32 a descriptor's crc32 must hold: ctrl_crc32 over, for f = 0 ..
+/* The CRC-32 a descriptor's crc32 must hold: ctrl_crc32 over (goal builds first
+ * the goal geometry: enc as a u32, then the link lengths as floats) and, for f = 0 ..
  * RLARM_FUNCS - 1 and only the functions present in tab->format, the bytes (in
  * memory order: little-endian on every target of rlarm) of the float32 array f,
- * or of the int16 scale f followed by the int16 array f. The exporter writes the
+ * or of the int16 (int8) scale f followed by the int16 (int8) array f. The exporter writes the
  * same value (RLARM_TABLES_ARRAYS_CRC32); a host that builds a descriptor in RAM
  * sets crc32 = ctrl_tables_crc32(tab) once its arrays are final. */
 uint32_t ctrl_tables_crc32(const ctrl_tables_t *tab);
@@ -222,23 +260,34 @@ void ctrl_limits_default(ctrl_limits_t *lim);
 int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t *lim);
 
 /* Zero the counters, reset the sensor supervisor (its latch cleared) and, when
- * learning, forget the pending visit and traces. */
+ * learning, forget the pending visit and traces. A goal build keeps its destination. */
 void ctrl_reset(ctrl_instance_t *c);
 
 /* The K cells of x, equal to cmac_tiles(&c->layout, x, tiles) for every x inside
  * the accepted box (ctrl_step's fast path; exposed for the tests). */
 void ctrl_tiles(const ctrl_instance_t *c, const float x[RLARM_INPUTS], uint32_t tiles[RLARM_CMAC_K]);
 
+#if RLARM_GOAL_INPUTS > 0
+/* Goal builds: the destination D (m) of the following steps, called when the
+ * target changes (not in the control loop's fast path: it validates). CTRL_OK; or
+ * CTRL_E_DEST, when a coordinate is not finite or |D_i| > lim.dest_max, and the
+ * previous destination (or none) stays. */
+int ctrl_set_dest(ctrl_instance_t *c, const float dest[2]);
+#endif
+
 /* One greedy control step. x = (th_1, thdot_1, ..., th_J, thdot_J) in rad and
- * rad/s; tau receives J torques in Nm, each finite and within +/- torque_max.
+ * rad/s (the RLARM_STATE joint readings; a goal build adds the goal inputs itself);
+ * tau receives J torques in Nm, each finite and within +/- torque_max.
  * Returns the CTRL_FAULT_* flags (0 for a good step; tau = 0 otherwise). */
-uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS]);
+uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_STATE], float tau[RLARM_JOINTS]);
 
 /* Quantize n float weights w[0], w[stride], ... into q as the exporter does (see
  * the top of this file) and return the float32 scale. Double arithmetic: meant for
  * the host, or for re-quantizing RAM tables on the device after learning. The
  * weights must be finite. */
 float ctrl_quantize_i16(const float *w, uint32_t stride, uint32_t n, int16_t *q);
+/* The same for int8 (M = 127). */
+float ctrl_quantize_i8(const float *w, uint32_t stride, uint32_t n, int8_t *q);
 
 #if RLARM_CTRL_LEARN
 /* The seed of the exploration noise of the processor-in-the-loop learn images
@@ -246,7 +295,7 @@ float ctrl_quantize_i16(const float *w, uint32_t stride, uint32_t n, int16_t *q)
 #define CTRL_LEARN_SEED 1u
 
 /* Start on-line learning: copy every function of the tables (all RLARM_FUNCS must
- * be present; int16 ones are dequantized) into w (tab->size * RLARM_FUNCS floats,
+ * be present; int16 and int8 ones are dequantized) into w (tab->size * RLARM_FUNCS floats,
  * caller-owned RAM) and attach the core agent with params p and the noise seeded
  * (seed, AGENT_PRNG_STREAM). CTRL_OK or CTRL_E_LEARN. */
 int ctrl_learn_init(ctrl_instance_t *c, const learner_params_t *p, float *w, uint64_t seed);
@@ -257,7 +306,7 @@ int ctrl_learn_init(ctrl_instance_t *c, const learner_params_t *p, float *w, uin
  * A fault, a terminal or a timeout step gives tau = 0 and ends the trial; a faulted
  * reading is not learnt from (the pending visit is dropped). Any other `end` is
  * taken as AGENT_TERMINAL. Returns the fault flags. */
-uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float r, int end,
+uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_STATE], float r, int end,
                          float tau[RLARM_JOINTS]);
 #endif
 

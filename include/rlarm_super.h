@@ -60,7 +60,7 @@
 
 /* The supervisor's state: 32 bytes for J = 2. */
 typedef struct {
-    float prev[RLARM_INPUTS]; /* the previous reading */
+    float prev[RLARM_STATE];  /* the previous reading (the joint state) */
     uint32_t latched;         /* SUPER_F_* found since the reset; 0 = all well */
     uint16_t frozen;          /* periods in a row of bit-identical readings */
     uint8_t have_prev;        /* 1 once prev holds a reading */
@@ -72,9 +72,10 @@ typedef struct {
 /* Forget the history and clear the latch. */
 void super_reset(super_t *s);
 
-/* Check reading x, the control step's own fault flags of it being input_flags;
+/* Check reading x (the RLARM_STATE joint values; a goal build's goal inputs are
+ * the controller's, not a sensor's), the control step's own fault flags of it being input_flags;
  * returns SUPER_F_* latched so far (0: the reading may be used). */
-uint32_t super_check(super_t *s, const float x[RLARM_INPUTS], uint32_t input_flags);
+uint32_t super_check(super_t *s, const float x[RLARM_STATE], uint32_t input_flags);
 
 /* Record the torque output for the reading just checked (for SUPER_F_FROZEN). */
 void super_output(super_t *s, const float tau[RLARM_JOINTS]);

@@ -1,8 +1,9 @@
-/* check_ctrl.c - the freestanding controller: tiles, float and int16 sums, safe
+/* check_ctrl.c - the freestanding controller: tiles, float, int16 and int8 sums, safe
  * output on bad sensors, saturation, init checks. */
 #include <check.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "rlarm_cmac.h"
@@ -14,17 +15,18 @@
 static scenario_t scn;
 static preset_t direct, hashed;
 static float w[RLARM_CMAC_CAPACITY * RLARM_FUNCS];
-static ctab_t tab_f, tab_i;
+static ctab_t tab_f, tab_i, tab_8;
 static ctrl_limits_t lim;
 static prng_t g;
 
-/* Weights in [-a, a]; their mu columns as float32 and int16 descriptors. */
+/* Weights in [-a, a]; their mu columns as float32, int16 and int8 descriptors. */
 static void fill(const cmac_layout_t *L, float a)
 {
     for (uint32_t i = 0; i < L->size * RLARM_FUNCS; i++)
         w[i] = a * (2.0f * prng_uniform(&g) - 1.0f);
     ctab_build(&tab_f, L, w, 0.02f, CTRL_FMT_F32, CTAB_MU);
     ctab_build(&tab_i, L, w, 0.02f, CTRL_FMT_I16, CTAB_MU);
+    ctab_build(&tab_8, L, w, 0.02f, CTRL_FMT_I8, CTAB_MU);
 }
 
 static void setup(void)
@@ -79,31 +81,48 @@ START_TEST(float_equals_cmac_read)
 }
 END_TEST
 
-/* int16: |mu_i16 - mu_f32| <= K * scale / 2 (plus float rounding of the sums). */
-START_TEST(int16_within_half_step)
+/* int16 (_i 0, 1: direct, hashed) and int8 (_i 2, 3): |mu_q - mu_f32| <= K * scale / 2
+ * (plus float rounding of the sums); the step's mu is the integers' int32 sum times
+ * the scale, bit for bit. */
+START_TEST(int_within_half_step)
 {
-    const cmac_layout_t *L = _i ? &hashed.layout : &direct.layout;
+    const cmac_layout_t *L = _i & 1 ? &hashed.layout : &direct.layout;
+    const ctab_t *tq = _i & 2 ? &tab_8 : &tab_i;
+    const int32_t qmax = _i & 2 ? 127 : 32767;
     ctrl_instance_t cf, ci;
     fill(L, 4.0f);
     ck_assert_int_eq(ctrl_init(&cf, &tab_f.tab, &lim), CTRL_OK);
     cf.super_on = 0u; /* independent readings, not a trajectory */
-    ck_assert_int_eq(ctrl_init(&ci, &tab_i.tab, &lim), CTRL_OK);
+    ck_assert_int_eq(ctrl_init(&ci, &tq->tab, &lim), CTRL_OK);
     ci.super_on = 0u; /* independent readings, not a trajectory */
     for (int j = 0; j < 2; j++) {
-        /* every stored weight within half a step of its float */
-        const float s = tab_i.tab.scale[RLARM_F_MU(j)];
-        for (uint32_t c = 0; c < L->size; c++)
-            ck_assert_double_le(fabs((double)tab_i.i16[RLARM_F_MU(j)][c] * s - (double)tab_f.f32[RLARM_F_MU(j)][c]),
-                                0.5 * s * (1.0 + 1e-3));
+        /* every stored weight within half a step of its float; the largest one at +/- M */
+        const int f = RLARM_F_MU(j);
+        const float s = tq->tab.scale[f];
+        int32_t big = 0;
+        for (uint32_t c = 0; c < L->size; c++) {
+            const int32_t q = _i & 2 ? tq->i8[f][c] : tq->i16[f][c];
+            big = abs(q) > big ? abs(q) : big;
+            ck_assert_double_le(fabs((double)q * s - (double)tab_f.f32[f][c]), 0.5 * s * (1.0 + 1e-3));
+        }
+        ck_assert_int_eq(big, qmax);
     }
     for (int n = 0; n < 20000; n++) {
         float x[RLARM_INPUTS], a[2], b[2];
+        uint32_t tiles[RLARM_CMAC_K];
         random_state(&cf, n, x);
         ck_assert_uint_eq(ctrl_step(&cf, x, a), 0u);
         ck_assert_uint_eq(ctrl_step(&ci, x, b), 0u);
+        cmac_tiles(L, x, tiles);
         for (int j = 0; j < 2; j++) {
-            const double tol = RLARM_CMAC_K * 0.5 * tab_i.tab.scale[RLARM_F_MU(j)] * (1.0 + 1e-3) + 1e-5;
+            const int f = RLARM_F_MU(j);
+            const double tol = RLARM_CMAC_K * 0.5 * tq->tab.scale[f] * (1.0 + 1e-3) + 1e-5;
             ck_assert_double_le(fabs((double)a[j] - (double)b[j]), tol);
+            int32_t sum = 0;
+            for (int k = 0; k < RLARM_CMAC_K; k++)
+                sum += _i & 2 ? tq->i8[f][tiles[k]] : tq->i16[f][tiles[k]];
+            const float want = fmaxf(-lim.torque_max, fminf(lim.torque_max, (float)sum * tq->tab.scale[f]));
+            ck_assert(b[j] == want);
         }
     }
 }
@@ -126,6 +145,15 @@ START_TEST(quantize_rule)
     const float z[2] = {0.0f, 0.0f};
     ck_assert_float_eq(ctrl_quantize_i16(z, 1, 2, q), 1.0f);
     ck_assert_int_eq(q[0], 0);
+    /* int8: the same rule with 127; every other weight (stride 2) */
+    const float v8[8] = {-2.54f, 9.0f, 1.0f, 9.0f, 0.031f, 9.0f, -0.011f, 9.0f};
+    int8_t q8[4];
+    ck_assert_float_eq(ctrl_quantize_i8(v8, 2, 4, q8), (float)((double)2.54f / 127.0));
+    ck_assert_int_eq(q8[0], -127);
+    ck_assert_int_eq(q8[1], 50); /* 1 / 0.02 */
+    ck_assert_int_eq(q8[2], 2);  /* 1.55 rounds up */
+    ck_assert_int_eq(q8[3], -1); /* -0.55 away from zero */
+    ck_assert_float_eq(ctrl_quantize_i8(z, 1, 2, q8), 1.0f);
 }
 END_TEST
 
@@ -359,13 +387,13 @@ START_TEST(init_each_limit)
 }
 END_TEST
 
-/* Each of the four step paths (float32 and int16, direct and hashed): a good step,
- * a bad table, and the supervisor's hook latched and off. */
+/* Each of the six step paths (float32, int16 and int8, direct and hashed): a good
+ * step, a bad table, and the supervisor's hook latched and off. */
 START_TEST(every_path)
 {
     static ctab_t t;
-    const preset_t *p = _i & 2 ? &hashed : &direct;
-    const uint32_t fmt = _i & 1 ? CTRL_FMT_I16 : CTRL_FMT_F32;
+    const preset_t *p = _i & 4 ? &hashed : &direct;
+    const uint32_t fmt = (uint32_t)_i & 3u; /* CTRL_FMT_F32, _I16, _I8 */
     ctrl_instance_t c;
     fill(&p->layout, 1.0f);
     ctab_build(&t, &p->layout, w, 0.02f, fmt, CTAB_MU);
@@ -391,13 +419,16 @@ START_TEST(every_path)
     t.tab.crc32 = ctrl_tables_crc32(&t.tab); /* a table bad in use, not corrupted flash */
     ck_assert_int_eq(ctrl_init(&c, &t.tab, &lim), CTRL_OK);
     c.super_on = 0u;
-    t.i16[RLARM_F_MU(0)][tiles[0]] = 32767; /* int16: a full cell, so that it overflows */
+    t.i16[RLARM_F_MU(0)][tiles[0]] = 32767; /* int16, int8: a full cell, so that it overflows */
+    t.i8[RLARM_F_MU(0)][tiles[0]] = 127;
     ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
     ck_assert(tau[0] == 0.0f && tau[1] == 0.0f);
     if (fmt == CTRL_FMT_F32)
         t.f32[RLARM_F_MU(0)][tiles[0]] = -INFINITY;
-    for (int k = 0; k < RLARM_CMAC_K; k++)
+    for (int k = 0; k < RLARM_CMAC_K; k++) {
         t.i16[RLARM_F_MU(0)][tiles[k]] = -32767; /* and towards -inf */
+        t.i8[RLARM_F_MU(0)][tiles[k]] = -127;
+    }
     ck_assert_uint_eq(ctrl_step(&c, x, tau), CTRL_FAULT_TABLE);
 }
 END_TEST
@@ -488,7 +519,7 @@ Suite *ctrl_suite(void)
     tcase_add_checked_fixture(core, setup, NULL);
     tcase_set_timeout(core, 60);
     tcase_add_loop_test(core, float_equals_cmac_read, 0, 2);
-    tcase_add_loop_test(core, int16_within_half_step, 0, 2);
+    tcase_add_loop_test(core, int_within_half_step, 0, 4);
     tcase_add_test(core, quantize_rule);
     tcase_add_test(core, int16_overflow);
     suite_add_tcase(s, core);
@@ -502,7 +533,8 @@ Suite *ctrl_suite(void)
     tcase_add_test(limits, crc32_values);
     tcase_add_loop_test(limits, corrupt_array_refused, 0, 2);
     tcase_add_test(limits, init_each_limit);
-    tcase_add_loop_test(limits, every_path, 0, 4);
+    tcase_add_loop_test(limits, every_path, 0, 3); /* direct: f32, i16, i8 */
+    tcase_add_loop_test(limits, every_path, 4, 7); /* hashed */
     tcase_add_test(limits, learn_edges);
     suite_add_tcase(s, limits);
     return s;

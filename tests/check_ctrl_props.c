@@ -2,14 +2,15 @@
  * check_ctrl_props.c - property test of the control step (issue 5): random,
  * extreme and non-finite sensor inputs (NaN of both signs, +/-inf, +/-FLT_MAX,
  * huge, subnormal, +/-0, every limit of the accepted box and one ulp either side
- * of it) on float32 and int16 tables, direct and hashed, sane and corrupted.
+ * of it) on float32, int16 and int8 tables, direct and hashed, sane and corrupted.
  * For every step:
  *   - the flags are exactly what rlarm_ctrl.h specifies: CTRL_FAULT_NONFINITE
  *     (with RANGE) when an input is not finite, CTRL_FAULT_RANGE when a finite one
  *     is outside |x - mid| <= half, CTRL_FAULT_TABLE when a sum is not finite;
  *   - the torques are finite and within +/- torque_max, and 0 on any fault;
  *   - a good step equals the reference: cmac_tiles' cells (all < size), the sum
- *     in tiling order, saturated;
+ *     in tiling order (int16, int8: the integers' int32 sum times the scale),
+ *     saturated;
  *   - the fault counter counts the faulted steps.
  * Prints how many inputs it tried ("robust: ...").
  */
@@ -27,10 +28,13 @@
 
 static float mu_f32[2][RLARM_CMAC_CAPACITY];
 static int16_t mu_i16[2][RLARM_CMAC_CAPACITY];
+static int8_t mu_i8[2][RLARM_CMAC_CAPACITY];
 static prng_t g;
 
-/* Tables of layout L: weights uniform in [-a, a] (f32 and its int16 quantization). */
-static void make_tables(const cmac_layout_t *L, float a, ctrl_tables_t *tf, ctrl_tables_t *ti)
+/* Tables of layout L: weights uniform in [-a, a] (f32 and its int16 and int8
+ * quantizations). */
+static void make_tables(const cmac_layout_t *L, float a, ctrl_tables_t *tf, ctrl_tables_t *ti,
+                        ctrl_tables_t *t8)
 {
     for (int j = 0; j < 2; j++)
         for (uint32_t c = 0; c < L->size; c++)
@@ -42,17 +46,21 @@ static void make_tables(const cmac_layout_t *L, float a, ctrl_tables_t *tf, ctrl
     memcpy(tf->q, L->q, sizeof tf->q);
     tf->size = L->size;
     tf->hashed = L->hashed;
-    *ti = *tf;
+    tf->dt = 0.02f;
+    *ti = *t8 = *tf;
     tf->format = CTRL_FMT_F32;
     ti->format = CTRL_FMT_I16;
+    t8->format = CTRL_FMT_I8;
     for (int j = 0; j < 2; j++) {
         tf->f32[RLARM_F_MU(j)] = mu_f32[j];
         ti->i16[RLARM_F_MU(j)] = mu_i16[j];
         ti->scale[RLARM_F_MU(j)] = ctrl_quantize_i16(mu_f32[j], 1, L->size, mu_i16[j]);
+        t8->i8[RLARM_F_MU(j)] = mu_i8[j];
+        t8->scale[RLARM_F_MU(j)] = ctrl_quantize_i8(mu_f32[j], 1, L->size, mu_i8[j]);
     }
-    tf->dt = ti->dt = 0.02f;
     tf->crc32 = ctrl_tables_crc32(tf);
     ti->crc32 = ctrl_tables_crc32(ti);
+    t8->crc32 = ctrl_tables_crc32(t8);
 }
 
 /* The special values of input i: the IEEE specials, then the box edges and one
@@ -144,9 +152,9 @@ static void check_step(ctrl_instance_t *c, const ctrl_tables_t *t, const float x
                 if (t->format == CTRL_FMT_F32)
                     acc += t->f32[f][tiles[k]];
                 else
-                    sum += t->i16[f][tiles[k]];
+                    sum += t->format == CTRL_FMT_I16 ? t->i16[f][tiles[k]] : t->i8[f][tiles[k]];
             }
-            if (t->format == CTRL_FMT_I16)
+            if (t->format != CTRL_FMT_F32)
                 acc = (float)sum * t->scale[f];
             bad |= !isfinite(acc);
             const float m = c->lim.torque_max;
@@ -244,19 +252,19 @@ START_TEST(random_extreme_inputs)
     for (int s = 0; s < 2; s++) {
         preset_t p;
         ck_assert_int_eq(preset_get("case2", &scn, sizes[s], &p), 0);
-        ctrl_tables_t tf, ti;
-        make_tables(&p.layout, 12.0f, &tf, &ti);
-        for (int fmt = 0; fmt < 2; fmt++) {
+        ctrl_tables_t tab[3];
+        make_tables(&p.layout, 12.0f, &tab[CTRL_FMT_F32], &tab[CTRL_FMT_I16], &tab[CTRL_FMT_I8]);
+        for (int fmt = 0; fmt < 3; fmt++) {
             static ctrl_instance_t c;
-            ck_assert_int_eq(ctrl_init(&c, fmt ? &ti : &tf, &lim), CTRL_OK);
+            ck_assert_int_eq(ctrl_init(&c, &tab[fmt], &lim), CTRL_OK);
             c.super_on = 0u; /* independent readings, not a trajectory */
-            drive(&c, fmt ? &ti : &tf, &n, 25000);
+            drive(&c, &tab[fmt], &n, 25000);
         }
     }
     ck_assert_uint_gt(n.good, 10000u);
     ck_assert_uint_gt(n.nonfinite, 1000u);
     ck_assert_uint_gt(n.range, 1000u);
-    report("sane tables, f32 and int16, direct and hashed", &n);
+    report("sane tables, f32, int16 and int8, direct and hashed", &n);
 }
 END_TEST
 
@@ -273,8 +281,8 @@ START_TEST(corrupted_tables)
     prng_seed(&g, 99u, 1u);
     preset_t p;
     ck_assert_int_eq(preset_get("case2", &scn, 1024, &p), 0);
-    ctrl_tables_t tf, ti;
-    make_tables(&p.layout, 5.0f, &tf, &ti);
+    ctrl_tables_t tf, ti, t8;
+    make_tables(&p.layout, 5.0f, &tf, &ti, &t8);
     static const float poison[4] = {NAN, INFINITY, -INFINITY, FLT_MAX};
     for (uint32_t c = 0; c < p.layout.size; c += 3)
         mu_f32[c % 2][c] = poison[(c / 3) % 4];

@@ -5,11 +5,11 @@
 
  1. export round trip: for both tables files and both formats, the generated
     header compiled into a host probe (tests/fw/export_probe.c) gives back
-    every table value: float32 bit for bit, int16 equal to this tool's
+    every table value: float32 bit for bit, int16 and int8 equal to this tool's
     quantization and within half a step of the float; its arrays' CRC-32 (zlib
     here, ctrl_init's in C) and its period (dt) are the file's; the probe's
-    controller gives numpy's CMAC read of mu (float: equal; int16: within K half
-    steps) at random states; and the same header with one array value edited is
+    controller gives numpy's CMAC read of mu (float: equal; int16, int8: the
+    integers' sum times the scale, bit for bit) at random states; and the same header with one array value edited is
     refused by ctrl_init (CTRL_E_CRC), on the host and at boot of the STM32F405
     image under qemu. The probe built as the firmware is (RLARM_CTRL_FIXED: the
     header's layout compiled in) prints the same bits, and its ctrl_init refuses
@@ -132,8 +132,8 @@ def round_trip(tables_path, fmt, tmp):
         if fmt == "f32":
             crc = zlib.crc32(np.asarray(col, "<f4").tobytes(), crc)
         else:
-            q, sd = rlarm_export.quantize(col)
-            crc = zlib.crc32(struct.pack("<f", sd) + q.astype("<i2").tobytes(), crc)
+            q, sd = rlarm_export.quantize(col, QMAX[fmt])
+            crc = zlib.crc32(struct.pack("<f", sd) + q.astype("<i2" if fmt == "i16" else "i1").tobytes(), crc)
     check(int(head[6], 16) == crc & 0xFFFFFFFF and int(head[7]) == round(t.dt * 1e6) and
           int(head[8], 16) == int(f2u(t.dt)),
           "%s %s: arrays CRC-32 %s = zlib's %08x, dt %s us = the file's %g s" % (
@@ -156,7 +156,7 @@ def round_trip(tables_path, fmt, tmp):
         p = line.split()
         if p[0] == "f32":
             tabs[int(p[1])] = (None, np.array([int(v, 16) for v in p[2:]], np.uint32))
-        elif p[0] == "i16":
+        elif p[0] in QMAX:
             scale = np.uint32(int(p[2], 16)).view(np.float32)
             tabs[int(p[1])] = (scale, np.array([int(v) for v in p[3:]], np.int64))
         elif p[0] == "tau":
@@ -167,36 +167,36 @@ def round_trip(tables_path, fmt, tmp):
         if scale is None:
             check(np.array_equal(vals, f2u(col)), "%s f32 table %d bit-equal" % (tables_path, f))
         else:
-            q, sd = rlarm_export.quantize(col)
+            q, sd = rlarm_export.quantize(col, QMAX[fmt])
             err = np.abs(vals * np.float64(scale) - col.astype(np.float64))
             check(np.array_equal(vals, q.astype(np.int64)) and np.float32(sd) == scale and
                   float(err.max()) <= 0.5 * sd * (1 + 1e-3),
-                  "%s i16 table %d: integers as quantized, max error %.3g <= half step %.3g"
-                  % (tables_path, f, float(err.max()), 0.5 * sd))
+                  "%s %s table %d: integers as quantized, max error %.3g <= half step %.3g"
+                  % (tables_path, fmt, f, float(err.max()), 0.5 * sd))
     # the controller against numpy's CMAC
     check(len(taus) == len(X), "probe stepped every state")
     out = t.read(X)
+    if fmt != "f32":
+        # the integers' exact sum (below 2^24: exact in float32) times the scale
+        tiles = t.tiles(X)
+        for f in (1, 2):
+            out[:, f] = tabs[f][1][tiles].sum(axis=-1).astype(np.float32) * tabs[f][0]
     good = np.all((X >= lo) & (X <= hi), axis=1)
-    worst, bad = 0.0, 0
+    bad = 0
     for n, (a, b, fl) in enumerate(taus):
         tau = np.array([a, b], np.uint32).view(np.float32)
         if not good[n]:
             bad += fl == 0 or np.any(tau != 0)
             continue
-        want = np.clip(out[n, 1:3], -20.0, 20.0)
-        if fmt == "f32":
-            bad += fl != 0 or np.any(tau != want)
-        else:
-            e = float(np.max(np.abs(tau.astype(np.float64) - want)))
-            tol = max(float(tabs[f][0]) for f in (1, 2)) * 0.5 * t.K * (1 + 1e-3) + 1e-5
-            worst = max(worst, e)
-            bad += fl != 0 or e > tol
-    check(bad == 0, "%s %s: controller = numpy CMAC at %d states%s" % (
-        tables_path, fmt, len(X), "" if fmt == "f32" else " (worst %.3g Nm)" % worst))
+        want = np.clip(out[n, 1:3], np.float32(-20.0), np.float32(20.0))
+        bad += fl != 0 or np.any(tau != want)
+    check(bad == 0, "%s %s: controller = numpy CMAC at %d states, bit for bit" % (
+        tables_path, fmt, len(X)))
 
 
 CTRL_E_CRC = -6
 CTRL_E_BUILD = -7
+QMAX = {"i16": rlarm_export.I16_MAX, "i8": rlarm_export.I8_MAX}
 
 
 def corrupt_header(path, out_dir):
@@ -209,7 +209,7 @@ def corrupt_header(path, out_dir):
     if v.endswith("f"):
         new = "1.0f" if float(v[:-1]) != 1.0 else "2.0f"
     else:
-        new = str(int(v) + 1 if int(v) < 32767 else int(v) - 1)
+        new = str(int(v) + 1 if int(v) < 127 else int(v) - 1)
     lines[at] = "    " + new + "," + rest
     os.makedirs(out_dir, exist_ok=True)
     open(os.path.join(out_dir, "rlarm_tables_gen.h"), "w").write("\n".join(lines))
@@ -312,7 +312,7 @@ def main():
     direct, hashed = a.tables
     with tempfile.TemporaryDirectory() as tmp:
         for path in (direct, hashed):
-            for fmt in ("f32", "i16"):
+            for fmt in ("f32", "i16", "i8"):
                 round_trip(path, fmt, tmp)
         layout_mismatch(direct, tmp)
     mk = a.make.split()

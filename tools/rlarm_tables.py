@@ -28,22 +28,26 @@ import zlib
 import numpy as np
 
 
-def _load_format(joints):
-    """The tables layout of the trainer build for `joints` joints, as its `rlarm
-    tables-format` printed it: tools/tables_format.json (build/rlarm, two joints),
-    tools/tables_format3.json (build/rlarm3). The per-input fields (lo, width, q)
-    and the functions grow with the joints, so each build has its own."""
-    fn = "tables_format.json" if joints == 2 else "tables_format%d.json" % joints
+def _load_format(fn):
+    """The tables layout of a trainer build, as its `rlarm tables-format` printed it:
+    tools/tables_format.json (build/rlarm, two joints), tools/tables_format3.json
+    (build/rlarm3), tools/tables_format_goal.json (build/rlarm-goal: two joints and
+    two goal inputs, the header ending in goal_enc and goal_link). The per-input
+    fields (lo, width, q) and the functions grow with the inputs, so each build has
+    its own."""
     with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), fn)) as fh:
         return json.load(fh)
 
 
-FORMATS = {j: _load_format(j) for j in (2, 3)}
-FORMAT = FORMATS[2]  # the two-joint build's, the default of the writers below
+# by (joints, goal inputs)
+FORMATS = {(2, 0): _load_format("tables_format.json"), (3, 0): _load_format("tables_format3.json"),
+           (2, 2): _load_format("tables_format_goal.json")}
+FORMAT = FORMATS[(2, 0)]  # the two-joint build's, the default of the writers below
 MAGIC = FORMAT["magic"].encode("ascii") + b"\0"
 VERSION = FORMAT["version"]
 KINDS = dict(enumerate(FORMAT["kinds"]))
 MODELS = dict(enumerate(FORMAT["models"]))
+GOAL_ENCS = {0: "error", 1: "abs"}  # rlarm_goal.h's GOAL_ENC_ERROR, GOAL_ENC_ABS
 FUNC_NAMES = tuple(FORMAT["functions"])
 JOINTS = FORMAT["joints"]
 HEADER_BYTES = FORMAT["header_bytes"]
@@ -56,7 +60,12 @@ _ATTR = {"lambda": "lambda_", "k": "K", "funcs": "F"}
 
 def func_names(joints=JOINTS):
     """A cell's functions in the trainer's order: V, mu1..muJ, sigma1..sigmaJ."""
-    return tuple(FORMATS[joints]["functions"])
+    return tuple(FORMATS[(joints, 0)]["functions"])
+
+
+def goal_inputs_of(fmt):
+    """The goal inputs of a build's format: 2 when its header has the goal fields."""
+    return 2 if any(f["name"] == "goal_enc" for f in fmt["fields"]) else 0
 
 
 FNV_OFFSET = 2166136261
@@ -107,14 +116,22 @@ class Tables:
             if len(data) < n:
                 raise TablesError("%s: truncated: %d bytes, %s needs %d" % (name, len(data), what, n))
 
-        # the fields up to the joint count stand where they stand in every build
-        jf = next(f for f in FORMAT["fields"] if f["name"] == "joints")
-        need(jf["offset"] + 4, "the header")
-        joints = struct.unpack_from("<I", data, jf["offset"])[0]
-        if joints not in FORMATS:
+        # the fields up to the layout arrays stand where they stand in every build
+        at = {f["name"]: f["offset"] for f in FORMAT["fields"]}
+        need(at["lo"], "the header")
+        kind, joints, funcs, size = (struct.unpack_from("<I", data, at[k])[0]
+                                     for k in ("kind", "joints", "funcs", "size"))
+        cands = [(g, f) for (j, g), f in sorted(FORMATS.items()) if j == joints]
+        if not cands:
             raise TablesError("%s: %d joints, this reader knows %s" % (
-                name, joints, ", ".join(str(j) for j in sorted(FORMATS))))
-        fmt = FORMATS[joints]
+                name, joints, ", ".join(str(j) for j in sorted({j for j, _ in FORMATS}))))
+        # a goal build's header is longer (two more inputs, the goal fields); the file's
+        # length tells which (the headers differ by 36 bytes, never a whole number of
+        # cells of 4 * F bytes)
+        def length(f):
+            run_b = f["run_bytes"] if KINDS.get(kind) == "checkpoint" else 0
+            return f["header_bytes"] + 4 * size * funcs + run_b + 4
+        goal, fmt = next(((g, f) for g, f in cands if length(f) == len(data)), cands[0])
         need(fmt["header_bytes"], "the header")
         h = unpack_header(data, fmt)
         if h["magic"] != MAGIC:
@@ -131,7 +148,7 @@ class Tables:
             raise TablesError("%s: %d functions per cell, expected 1 + 2 * %d" % (name, F, joints))
         if not 1 <= K <= 64:
             raise TablesError("%s: K = %d not in 1..64" % (name, K))
-        N = 2 * joints
+        N = 2 * joints + goal
         # a checkpoint carries its run record (trials, log CRC, log bytes) after the weights
         run = fmt["run_bytes"] if KINDS.get(kind) == "checkpoint" else 0
         total = fmt["header_bytes"] + 4 * size * F + run + 4
@@ -169,7 +186,12 @@ class Tables:
         meta.update(name=name, kind=KINDS[kind], N=N, lo=lo.copy(), width=width.copy(), q=q,
                     cells=cells, stride=stride, scale=(np.float32(K) / width).astype(np.float32),
                     preset=preset, model=MODELS.get(h["model"], str(h["model"])), crc=crc,
-                    run=run_record)
+                    run=run_record, goal_inputs=goal)
+        if goal:
+            if h["goal_enc"] not in GOAL_ENCS:
+                raise TablesError("%s: goal_enc %d is not 0 (error) or 1 (abs)" % (name, h["goal_enc"]))
+            if not (np.all(np.isfinite(h["goal_link"])) and np.all(h["goal_link"] > 0)):
+                raise TablesError("%s: goal_link must be finite and > 0" % name)
         return cls(meta, w)
 
     # ---- the CMAC ----------------------------------------------------------------
@@ -231,16 +253,16 @@ def unpack_header(data, fmt=FORMAT):
     return unpack_fields(fmt["fields"], data)
 
 
-def pack_header(h):
-    """The header bytes of fields h (by FORMAT's names; chr fields NUL padded)."""
+def pack_header(h, fmt=FORMAT):
+    """The header bytes of fields h (by fmt's names; chr fields NUL padded)."""
     b = bytearray()
-    for f in FORMAT["fields"]:
+    for f in fmt["fields"]:
         n, v = f["count"], h[f["name"]]
         if f["type"] == "chr":
             b += bytes(v)[:n].ljust(n, b"\0")
         else:
             b += struct.pack("<%d%s" % (n, _CODE[f["type"]]), *np.atleast_1d(v).tolist())
-    assert len(b) == HEADER_BYTES
+    assert len(b) == fmt["header_bytes"]
     return bytes(b)
 
 
@@ -251,18 +273,21 @@ PARAM_NAMES = ("alpha", "beta", "lambda", "gamma", "sigma_init", "sigma_min", "s
 def write_tables(path_or_none, *, K, lo, width, q, size, weights, kind=0,
                  preset="test", scenario_hash=0, model=0, dt=0.02, torque_max=20.0,
                  params=(0.1, 0.1, 0.5, 0.95, 10.0, 1.0, 10.0, 20.0), queue_len=5, seed=1,
-                 cycles=0, version=VERSION, crc=None):
+                 cycles=0, version=VERSION, crc=None, goal=None):
     """Write (and return) a tables file in trainer/io/tables.h's format: for tests and
-    for tools that make tables. weights is [size, 1 + 2*joints]. crc=None computes it."""
+    for tools that make tables. weights is [size, 1 + 2*joints]. crc=None computes it.
+    goal=(enc, links): a goal build's file (lo, width, q then have 2J + 2 inputs)."""
     F = len(FUNC_NAMES)
+    fmt = FORMATS[(JOINTS, 2 if goal else 0)]
+    extra = dict(goal_enc=goal[0], goal_link=np.float32(goal[1])) if goal else {}
     hashed = 1 if size < K * int(np.prod(q)) else 0
     h = dict(magic=MAGIC, version=version, kind=kind, joints=JOINTS, k=K, funcs=F, size=size,
              hashed=hashed, lo=np.float32(lo), width=np.float32(width), q=q,
              preset=preset.encode("ascii")[:15], scenario_hash=scenario_hash, model=model, dt=dt,
              torque_max=torque_max, queue_len=queue_len, seed=seed, cycles=cycles,
              prng_state=0x853C49E6748FEA9B, prng_inc=0xDA3E39CB94B95BDB, prng_spare=0.0,
-             prng_has_spare=0, **dict(zip(PARAM_NAMES, params)))
-    b = bytearray(pack_header(h))
+             prng_has_spare=0, **dict(zip(PARAM_NAMES, params)), **extra)
+    b = bytearray(pack_header(h, fmt))
     b += np.asarray(weights, "<f4").reshape(size, F).tobytes()
     b += struct.pack("<I", (zlib.crc32(bytes(b)) & M32) if crc is None else crc)
     if path_or_none is not None:

@@ -22,26 +22,39 @@ RLARM_STATIC_ASSERT((RLARM_CMAC_K & (RLARM_CMAC_K - 1)) == 0, ctrl_needs_K_a_pow
 /* Only the layout's constants of the generated header, not its tables. */
 #define RLARM_TABLES_LAYOUT_ONLY 1
 #include "rlarm_tables_gen.h"
-#if RLARM_INPUTS != 4
+#if RLARM_JOINTS != 2
 #error "RLARM_CTRL_FIXED: the generated header describes a two-joint arm"
 #endif
 #define FIX_K ((uint32_t)RLARM_CMAC_K)
 #define FIX_LANES(a, b) ((uint32_t)(a) | (uint32_t)(b) << 16)
 #define FIX_DIRECT (!RLARM_TABLES_HASHED)
+#define FIX_TOP(a, b) FIX_LANES(FIX_K * (RLARM_TABLES_Q##a - 1u), FIX_K * (RLARM_TABLES_Q##b - 1u))
+/* the direct strides: stride_i = Q0 * ... * Q(i-1) */
+#define FIX_S2 (RLARM_TABLES_Q0 * RLARM_TABLES_Q1)
+#define FIX_S3 (FIX_S2 * RLARM_TABLES_Q2)
 RLARM_STATIC_ASSERT(FIX_K * RLARM_TABLES_Q0 <= LANE_LIMIT && FIX_K * RLARM_TABLES_Q1 <= LANE_LIMIT &&
                         FIX_K * RLARM_TABLES_Q2 <= LANE_LIMIT && FIX_K * RLARM_TABLES_Q3 <= LANE_LIMIT,
                     fixed_layout_fits_lanes);
-RLARM_STATIC_ASSERT(!FIX_DIRECT || RLARM_TABLES_Q0 * RLARM_TABLES_Q1 * RLARM_TABLES_Q2 < LANE_LIMIT,
-                    fixed_strides_fit_lanes);
+#if RLARM_GOAL_INPUTS > 0
+#define FIX_S4 (FIX_S3 * RLARM_TABLES_Q3)
+#define FIX_S5 (FIX_S4 * RLARM_TABLES_Q4)
+RLARM_STATIC_ASSERT(FIX_K * RLARM_TABLES_Q4 <= LANE_LIMIT && FIX_K * RLARM_TABLES_Q5 <= LANE_LIMIT,
+                    fixed_goal_layout_fits_lanes);
+RLARM_STATIC_ASSERT(!FIX_DIRECT || FIX_S5 < LANE_LIMIT, fixed_strides_fit_lanes);
+#define FIX_TOP_GOAL , FIX_TOP(4, 5)
+#define FIX_STRIDE_GOAL , FIX_DIRECT * FIX_LANES(FIX_S4, FIX_S5)
+#else
+RLARM_STATIC_ASSERT(!FIX_DIRECT || FIX_S3 < LANE_LIMIT, fixed_strides_fit_lanes);
+#define FIX_TOP_GOAL
+#define FIX_STRIDE_GOAL
+#endif
 /* The step's layout at compile time: the compiler folds every field into the code. */
 static const ctrl_fast_t ctrl_fixed = {
     .lo = RLARM_TABLES_LO,
     .scale = RLARM_TABLES_SCALE,
-    .top2 = {FIX_LANES(FIX_K * (RLARM_TABLES_Q0 - 1u), FIX_K * (RLARM_TABLES_Q1 - 1u)),
-             FIX_LANES(FIX_K * (RLARM_TABLES_Q2 - 1u), FIX_K * (RLARM_TABLES_Q3 - 1u))},
-    .stride2 = {FIX_DIRECT * FIX_LANES(1u, RLARM_TABLES_Q0),
-                FIX_DIRECT * FIX_LANES(RLARM_TABLES_Q0 * RLARM_TABLES_Q1,
-                                       RLARM_TABLES_Q0 * RLARM_TABLES_Q1 * RLARM_TABLES_Q2)},
+    .top2 = {FIX_TOP(0, 1), FIX_TOP(2, 3) FIX_TOP_GOAL},
+    .stride2 = {FIX_DIRECT * FIX_LANES(1u, RLARM_TABLES_Q0), FIX_DIRECT * FIX_LANES(FIX_S2, FIX_S3)
+                FIX_STRIDE_GOAL},
     .kcells = FIX_DIRECT * RLARM_TABLES_DIRECT_CELLS,
     .mask = RLARM_TABLES_HASHED * (RLARM_TABLES_SIZE - 1u),
     .hashed = RLARM_TABLES_HASHED,
@@ -69,6 +82,9 @@ void ctrl_limits_default(ctrl_limits_t *lim)
     }
     lim->rate_max = RLARM_CTRL_RATE_MAX;
     lim->torque_max = RLARM_CTRL_TORQUE_MAX;
+#if RLARM_GOAL_INPUTS > 0
+    lim->dest_max = RLARM_CTRL_DEST_MAX;
+#endif
 }
 
 uint32_t ctrl_crc32(uint32_t crc, const void *data, size_t n)
@@ -92,12 +108,19 @@ uint32_t ctrl_crc32(uint32_t crc, const void *data, size_t n)
 uint32_t ctrl_tables_crc32(const ctrl_tables_t *tab)
 {
     uint32_t crc = 0;
+#if RLARM_GOAL_INPUTS > 0
+    crc = ctrl_crc32(crc, &tab->goal.enc, sizeof tab->goal.enc);
+    crc = ctrl_crc32(crc, tab->goal.link, sizeof tab->goal.link);
+#endif
     for (int f = 0; f < RLARM_FUNCS; f++) {
         if (tab->format == CTRL_FMT_F32 && tab->f32[f] != NULL) {
             crc = ctrl_crc32(crc, tab->f32[f], (size_t)tab->size * sizeof(float));
         } else if (tab->format == CTRL_FMT_I16 && tab->i16[f] != NULL) {
             crc = ctrl_crc32(crc, &tab->scale[f], sizeof(float));
             crc = ctrl_crc32(crc, tab->i16[f], (size_t)tab->size * sizeof(int16_t));
+        } else if (tab->format == CTRL_FMT_I8 && tab->i8[f] != NULL) {
+            crc = ctrl_crc32(crc, &tab->scale[f], sizeof(float));
+            crc = ctrl_crc32(crc, tab->i8[f], (size_t)tab->size * sizeof(int8_t));
         }
     }
     return crc;
@@ -114,8 +137,9 @@ static int tables_ok(const ctrl_tables_t *tab, uint32_t need_all)
         if (tab->format == CTRL_FMT_F32) {
             if (tab->f32[f] == NULL)
                 return 0;
-        } else if (tab->format == CTRL_FMT_I16) {
-            if (tab->i16[f] == NULL || !finite_f(tab->scale[f]) || !(tab->scale[f] > 0.0f))
+        } else if (tab->format == CTRL_FMT_I16 || tab->format == CTRL_FMT_I8) {
+            const void *a = tab->format == CTRL_FMT_I16 ? (const void *)tab->i16[f] : (const void *)tab->i8[f];
+            if (a == NULL || !finite_f(tab->scale[f]) || !(tab->scale[f] > 0.0f))
                 return 0;
         } else {
             return 0;
@@ -176,6 +200,12 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
 #endif
     if (ctrl_tables_crc32(tab) != tab->crc32)
         return CTRL_E_CRC;
+#if RLARM_GOAL_INPUTS > 0
+    if (goal_geom_check(&tab->goal) != GOAL_OK)
+        return CTRL_E_GOAL;
+    if (!finite_f(lim->dest_max) || !(lim->dest_max > 0.0f) || !finite_f(2.0f * lim->dest_max))
+        return CTRL_E_LIMITS;
+#endif
     for (int j = 0; j < RLARM_JOINTS; j++)
         if (!finite_f(lim->th_min[j]) || !finite_f(lim->th_max[j]) ||
             !(lim->th_min[j] <= lim->th_max[j]) || !finite_f(lim->th_max[j] - lim->th_min[j]))
@@ -186,16 +216,36 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         return CTRL_E_LIMITS;
     c->tab = tab;
     c->lim = *lim;
-    c->path = (tab->format == CTRL_FMT_I16 ? 1u : 0u) | (c->layout.hashed ? 2u : 0u);
+    c->path = tab->format | (c->layout.hashed ? 4u : 0u);
     for (int j = 0; j < RLARM_JOINTS; j++) {
         const int f = RLARM_F_MU(j);
-        c->mu[j] = tab->format == CTRL_FMT_I16 ? (const void *)tab->i16[f] : (const void *)tab->f32[f];
-        c->mu_scale[j] = tab->format == CTRL_FMT_I16 ? tab->scale[f] : 1.0f;
+        c->mu[j] = tab->format == CTRL_FMT_I16  ? (const void *)tab->i16[f]
+                   : tab->format == CTRL_FMT_I8 ? (const void *)tab->i8[f]
+                                                : (const void *)tab->f32[f];
+        c->mu_scale[j] = tab->format == CTRL_FMT_F32 ? 1.0f : tab->scale[f];
         c->in_lo[2 * j] = lim->th_min[j];
         c->in_hi[2 * j] = lim->th_max[j];
         c->in_lo[2 * j + 1] = -lim->rate_max;
         c->in_hi[2 * j + 1] = lim->rate_max;
     }
+#if RLARM_GOAL_INPUTS > 0
+    {
+        /* every value a goal input can take: |D_i| <= dest_max and, for the error,
+         * |tip_i| <= the reach (|sin|, |cos| <= 1 + 2^-23; a margin of 2^-10
+         * covers them and the sum's roundings) */
+        float reach = 0.0f;
+        for (int k = 0; k < RLARM_JOINTS; k++)
+            reach += tab->goal.link[k];
+        const float g = lim->dest_max + (tab->goal.enc == GOAL_ENC_ERROR ? reach * (1.0f + 0x1p-10f) : 0.0f);
+        if (!finite_f(g))
+            return CTRL_E_LIMITS;
+        for (int i = RLARM_STATE; i < RLARM_INPUTS; i++) {
+            c->in_lo[i] = -g;
+            c->in_hi[i] = g;
+        }
+        c->goal = tab->goal;
+    }
+#endif
     c->tmax2 = rlarm_f2u(lim->torque_max) << 1;
     for (int i = 0; i < RLARM_INPUTS; i++) {
         /* (x - lo) * scale is monotonic in x: its ends bound every accepted input's,
@@ -204,6 +254,8 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
         const float u1 = (c->in_hi[i] - c->layout.lo[i]) * c->layout.scale[i];
         if (!(u0 > -32768.0f && u1 < 32768.0f))
             return CTRL_E_LIMITS;
+    }
+    for (int i = 0; i < RLARM_STATE; i++) {
         c->in_mid[i] = 0.5f * (c->in_lo[i] + c->in_hi[i]);
         c->in_half2[i] = rlarm_f2u(0.5f * (c->in_hi[i] - c->in_lo[i])) << 1;
     }
@@ -211,9 +263,34 @@ int ctrl_init(ctrl_instance_t *c, const ctrl_tables_t *tab, const ctrl_limits_t 
     c->learning = 0u;
 #endif
     c->super_on = RLARM_CTRL_SUPER;
+#if RLARM_GOAL_INPUTS > 0
+    c->dest[0] = c->dest[1] = 0.0f;
+    c->have_dest = 0u;
+#endif
     ctrl_reset(c);
     return CTRL_OK;
 }
+
+#if RLARM_GOAL_INPUTS > 0
+int ctrl_set_dest(ctrl_instance_t *c, const float dest[2])
+{
+    for (int i = 0; i < 2; i++)
+        if (!(dest[i] >= -c->lim.dest_max && dest[i] <= c->lim.dest_max)) /* NaN fails too */
+            return CTRL_E_DEST;
+    c->dest[0] = dest[0];
+    c->dest[1] = dest[1];
+    c->have_dest = 1u;
+    return CTRL_OK;
+}
+
+/* The CMAC input of joint readings x: x, then the goal inputs (rlarm_goal.h). */
+static inline void goal_x(const ctrl_instance_t *c, const float x[RLARM_STATE], float xin[RLARM_INPUTS])
+{
+    for (int i = 0; i < RLARM_STATE; i++)
+        xin[i] = x[i];
+    goal_inputs(&c->goal, c->dest, xin);
+}
+#endif
 
 void ctrl_reset(ctrl_instance_t *c)
 {
@@ -228,10 +305,10 @@ void ctrl_reset(ctrl_instance_t *c)
 }
 
 /* The flags of an input that failed the fast test: the two told apart. */
-static uint32_t input_fault(const float x[RLARM_INPUTS])
+static uint32_t input_fault(const float x[RLARM_STATE])
 {
     uint32_t nonfinite = 0;
-    for (int i = 0; i < RLARM_INPUTS; i++)
+    for (int i = 0; i < RLARM_STATE; i++)
         nonfinite |= (uint32_t)!finite_f(x[i]);
     return nonfinite ? CTRL_FAULT_NONFINITE | CTRL_FAULT_RANGE : CTRL_FAULT_RANGE;
 }
@@ -243,11 +320,11 @@ static uint32_t input_fault(const float x[RLARM_INPUTS])
  * integer compare accepts exactly the finite x with |x - centre| <= half-width
  * (float arithmetic). A good input passes every compare: the fast path is the same
  * instructions for every accepted x. */
-static inline uint32_t check_input(const ctrl_instance_t *c, const float x[RLARM_INPUTS])
+static inline uint32_t check_input(const ctrl_instance_t *c, const float x[RLARM_STATE])
 {
     int ok = 1;
     RLARM_UNROLL
-    for (int i = 0; i < RLARM_INPUTS; i++)
+    for (int i = 0; i < RLARM_STATE; i++)
         ok = ok && (rlarm_f2u(x[i] - c->in_mid[i]) << 1) <= c->in_half2[i];
     return ok ? 0u : input_fault(x);
 }
@@ -385,30 +462,46 @@ static inline int sat_or_bad(const ctrl_instance_t *c, const uint32_t b[RLARM_JO
     return 0;
 }
 
-/* The greedy step for constant (i16, hashed) and layout P: the compiler makes one
- * straight-line body per fast path, with no run-time test of the format. */
+/* The greedy step for a constant format fmt (CTRL_FMT_*), hashed and layout P: the
+ * compiler makes one straight-line body per fast path, with no run-time test of the
+ * format. */
 static RLARM_ALWAYS_INLINE uint32_t step_path(ctrl_instance_t *c, const ctrl_fast_t *P,
-                                              const float x[RLARM_INPUTS],
-                                              float tau[RLARM_JOINTS], int i16, int hashed)
+                                              const float x[RLARM_STATE],
+                                              float tau[RLARM_JOINTS], uint32_t fmt, int hashed)
 {
     uint32_t off[RLARM_CMAC_K], b[RLARM_JOINTS];
     c->steps++;
+#if RLARM_GOAL_INPUTS > 0
+    const uint32_t nodest = c->have_dest ? 0u : CTRL_FAULT_NODEST;
+#else
+    const uint32_t nodest = 0u;
+#endif
     const uint32_t flags = check_input(c, x);
     if (RLARM_CTRL_SUPER && c->super_on && super_check(&c->super, x, flags)) /* supervisor */
-        return fault(c, flags | CTRL_FAULT_SENSOR, tau);
-    if (flags)
-        return fault(c, flags, tau);
-    tiles_fast(P, x, off, hashed, i16 ? (uint32_t)sizeof(int16_t) : (uint32_t)sizeof(float));
+        return fault(c, flags | nodest | CTRL_FAULT_SENSOR, tau);
+    if (flags | nodest)
+        return fault(c, flags | nodest, tau);
+    const uint32_t unit = fmt == CTRL_FMT_I16  ? (uint32_t)sizeof(int16_t)
+                          : fmt == CTRL_FMT_I8 ? (uint32_t)sizeof(int8_t)
+                                               : (uint32_t)sizeof(float);
+#if RLARM_GOAL_INPUTS > 0
+    float xin[RLARM_INPUTS];
+    goal_x(c, x, xin); /* finite, inside the box ctrl_init checked: the lanes hold it */
+    tiles_fast(P, xin, off, hashed, unit);
+#else
+    tiles_fast(P, x, off, hashed, unit);
+#endif
     RLARM_UNROLL
     for (int j = 0; j < RLARM_JOINTS; j++) {
         const char *w = (const char *)c->mu[j];
         float acc;
-        if (i16) {
+        if (fmt != CTRL_FMT_F32) {
             /* the exact int32 sum, one rounding, one product */
             int32_t sum = 0;
             RLARM_UNROLL
             for (int k = 0; k < RLARM_CMAC_K; k++)
-                sum += (int32_t)*(const int16_t *)(const void *)(w + off[k]);
+                sum += fmt == CTRL_FMT_I16 ? (int32_t)*(const int16_t *)(const void *)(w + off[k])
+                                           : (int32_t)*(const int8_t *)(const void *)(w + off[k]);
             acc = (float)sum * c->mu_scale[j];
         } else {
             /* cmac_read's order; from the first weight, not from 0.0f + it, which
@@ -431,21 +524,25 @@ static RLARM_ALWAYS_INLINE uint32_t step_path(ctrl_instance_t *c, const ctrl_fas
     return 0;
 }
 
-uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS])
+uint32_t ctrl_step(ctrl_instance_t *c, const float x[RLARM_STATE], float tau[RLARM_JOINTS])
 {
 #if RLARM_CTRL_FIXED
     /* only the exported format's path, its layout folded in */
-    return step_path(c, &ctrl_fixed, x, tau, RLARM_TABLES_FORMAT == CTRL_FMT_I16, RLARM_TABLES_HASHED);
+    return step_path(c, &ctrl_fixed, x, tau, RLARM_TABLES_FORMAT, RLARM_TABLES_HASHED);
 #else
     switch (c->path) {
-    case 0u:
-        return step_path(c, &c->fast, x, tau, 0, 0);
-    case 1u:
-        return step_path(c, &c->fast, x, tau, 1, 0);
-    case 2u:
-        return step_path(c, &c->fast, x, tau, 0, 1);
+    case CTRL_FMT_F32:
+        return step_path(c, &c->fast, x, tau, CTRL_FMT_F32, 0);
+    case CTRL_FMT_I16:
+        return step_path(c, &c->fast, x, tau, CTRL_FMT_I16, 0);
+    case CTRL_FMT_I8:
+        return step_path(c, &c->fast, x, tau, CTRL_FMT_I8, 0);
+    case 4u | CTRL_FMT_F32:
+        return step_path(c, &c->fast, x, tau, CTRL_FMT_F32, 1);
+    case 4u | CTRL_FMT_I16:
+        return step_path(c, &c->fast, x, tau, CTRL_FMT_I16, 1);
     default:
-        return step_path(c, &c->fast, x, tau, 1, 1);
+        return step_path(c, &c->fast, x, tau, CTRL_FMT_I8, 1);
     }
 #endif
 }
@@ -459,8 +556,9 @@ int ctrl_learn_init(ctrl_instance_t *c, const learner_params_t *p, float *w, uin
     for (uint32_t cell = 0; cell < tab->size; cell++)
         for (int f = 0; f < RLARM_FUNCS; f++)
             w[cell * (uint32_t)RLARM_FUNCS + (uint32_t)f] =
-                tab->format == CTRL_FMT_F32 ? tab->f32[f][cell]
-                                            : (float)tab->i16[f][cell] * tab->scale[f];
+                tab->format == CTRL_FMT_F32   ? tab->f32[f][cell]
+                : tab->format == CTRL_FMT_I16 ? (float)tab->i16[f][cell] * tab->scale[f]
+                                              : (float)tab->i8[f][cell] * tab->scale[f];
     if (agent_init(&c->agent, &c->layout, p, w, 0, seed) != AGENT_OK)
         return CTRL_E_LEARN;
     c->learning = 1u;
@@ -468,7 +566,7 @@ int ctrl_learn_init(ctrl_instance_t *c, const learner_params_t *p, float *w, uin
     return CTRL_OK;
 }
 
-uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float r, int end,
+uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_STATE], float r, int end,
                          float tau[RLARM_JOINTS])
 {
     float t[RLARM_JOINTS];
@@ -476,12 +574,23 @@ uint32_t ctrl_learn_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float 
     c->steps++;
     if (end != AGENT_GO && end != AGENT_TIMEOUT)
         end = AGENT_TERMINAL;
-    const uint32_t flags = end == AGENT_TERMINAL ? 0u : check_input(c, x);
+    uint32_t flags = end == AGENT_TERMINAL ? 0u : check_input(c, x);
+#if RLARM_GOAL_INPUTS > 0
+    flags |= c->have_dest ? 0u : CTRL_FAULT_NODEST;
+#endif
     if (flags) {
         agent_reset(&c->agent);
         return fault(c, flags, tau);
     }
+#if RLARM_GOAL_INPUTS > 0
+    /* the goal inputs of the current destination; a terminal reading is not checked,
+     * and the agent does not read its input then */
+    float xin[RLARM_INPUTS];
+    goal_x(c, x, xin);
+    agent_step(&c->agent, xin, r, end, t);
+#else
     agent_step(&c->agent, x, r, end, t);
+#endif
     if (end != AGENT_GO) {
         for (int j = 0; j < RLARM_JOINTS; j++)
             tau[j] = 0.0f;

@@ -20,7 +20,7 @@ static inline uint32_t beyond(float v, float lim)
 
 void super_reset(super_t *s)
 {
-    for (int i = 0; i < RLARM_INPUTS; i++)
+    for (int i = 0; i < RLARM_STATE; i++)
         s->prev[i] = 0.0f;
     s->latched = 0u;
     s->frozen = 0u;
@@ -30,7 +30,7 @@ void super_reset(super_t *s)
     s->seen = 0u;
 }
 
-uint32_t super_check(super_t *s, const float x[RLARM_INPUTS], uint32_t input_flags)
+uint32_t super_check(super_t *s, const float x[RLARM_STATE], uint32_t input_flags)
 {
     uint32_t path = 0u, jump = 0u, accel = 0u, same = 1u;
     s->seen++;
@@ -54,7 +54,7 @@ uint32_t super_check(super_t *s, const float x[RLARM_INPUTS], uint32_t input_fla
         found = h * (path * SUPER_F_PATH | jump * SUPER_F_JUMP | accel * SUPER_F_ACCEL) |
                 (s->frozen >= SUPER_FROZEN_STEPS ? SUPER_F_FROZEN : 0u);
         SUPER_UNROLL
-        for (int i = 0; i < RLARM_INPUTS; i++)
+        for (int i = 0; i < RLARM_STATE; i++)
             s->prev[i] = x[i];
         s->have_prev = 1u;
     }

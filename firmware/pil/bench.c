@@ -15,11 +15,20 @@ uint32_t bench_run(ctrl_instance_t *c, uint32_t n, uint32_t (*counter)(void), ui
                    uint32_t *cmax)
 {
     uint32_t seed = 12345u, faults = 0;
-    float x[RLARM_INPUTS], tau[RLARM_JOINTS];
+    float x[RLARM_STATE], tau[RLARM_JOINTS];
     *cmin = counter ? 0xFFFFFFFFu : 0u;
     *cmax = 0u;
     for (uint32_t s = 0; s < n; s++) {
-        for (int i = 0; i < RLARM_INPUTS; i++) {
+#if RLARM_GOAL_INPUTS > 0
+        /* a destination anywhere in the accepted box: every goal input's range */
+        float d[2];
+        for (int i = 0; i < 2; i++) {
+            seed = seed * 1664525u + 1013904223u;
+            d[i] = c->lim.dest_max * ((float)(seed >> 8) * (2.0f / 16777216.0f) - 1.0f);
+        }
+        (void)ctrl_set_dest(c, d);
+#endif
+        for (int i = 0; i < RLARM_STATE; i++) {
             seed = seed * 1664525u + 1013904223u;
             const float u = (float)(seed >> 8) * (1.0f / 16777216.0f);
             /* rates within +/-20 rad/s; angles 20 rad/s x one period inside the box,

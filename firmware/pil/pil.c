@@ -8,8 +8,10 @@
  * nothing is lost in printing:
  *   boot           <- "RLARM-PIL 1 fmt=F layout=LLLLLLLL crc=CCCCCCCC size=N learn=0|1
  *                      dt_us=D board=NAME"
- *   "S x0 x1 x2 x3" -> board_step(x): the port's control loop steps on x
- *                                             <- "T tau0 tau1 flags"
+ *   "S x0 x1 x2 x3" -> board_step(x): the port's control loop steps on x (the
+ *                      RLARM_STATE joint readings)   <- "T tau0 tau1 flags"
+ *   "D dx dy"       -> (goal builds) ctrl_set_dest(D) <- "OK", or "E" and the
+ *                      old destination kept when ctrl_set_dest refuses it
  *   "L x0 x1 x2 x3 r e" -> ctrl_learn_step (learn builds only; e = AGENT_GO 0,
  *                      AGENT_TERMINAL 1, AGENT_TIMEOUT 2)        <- "T tau0 tau1 flags"
  *   "W"             -> (learn builds) ctrl_crc32 of the RAM weight table <- "W crc"
@@ -146,18 +148,23 @@ int main(void)
     for (;;) {
         get_line(line, (int)sizeof line);
         const int n = parse_hex(line + 1, v, 8);
-        float x[RLARM_INPUTS], tau[RLARM_JOINTS];
-        if (line[0] == 'S' && n == RLARM_INPUTS) {
-            for (int i = 0; i < RLARM_INPUTS; i++)
+        float x[RLARM_STATE], tau[RLARM_JOINTS];
+        if (line[0] == 'S' && n == RLARM_STATE) {
+            for (int i = 0; i < RLARM_STATE; i++)
                 x[i] = rlarm_u2f(v[i]);
             const uint32_t flags = board_step(&ctrl, x, tau);
             reply_tau(tau, flags);
+#if RLARM_GOAL_INPUTS > 0
+        } else if (line[0] == 'D' && n == 2) {
+            const float d[2] = {rlarm_u2f(v[0]), rlarm_u2f(v[1])};
+            put_str(ctrl_set_dest(&ctrl, d) == CTRL_OK ? "OK\n" : "E\n");
+#endif
 #if RLARM_CTRL_LEARN
-        } else if (line[0] == 'L' && n == RLARM_INPUTS + 2) {
-            for (int i = 0; i < RLARM_INPUTS; i++)
+        } else if (line[0] == 'L' && n == RLARM_STATE + 2) {
+            for (int i = 0; i < RLARM_STATE; i++)
                 x[i] = rlarm_u2f(v[i]);
             const uint32_t flags =
-                ctrl_learn_step(&ctrl, x, rlarm_u2f(v[RLARM_INPUTS]), (int)(v[RLARM_INPUTS + 1] & 3u), tau);
+                ctrl_learn_step(&ctrl, x, rlarm_u2f(v[RLARM_STATE]), (int)(v[RLARM_STATE + 1] & 3u), tau);
             reply_tau(tau, flags);
         } else if (line[0] == 'W' && n == 0) {
             put_str("W ");

@@ -29,7 +29,7 @@ void board_start(ctrl_instance_t *c);
  * mps2-an386 and riscv-virt call ctrl_step at once (the host paces the loop);
  * stm32f405 hands x to its timer interrupt, which runs ctrl_step at the next tick,
  * and waits for that tick's torques. Returns the step's CTRL_FAULT_* flags. */
-uint32_t board_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS]);
+uint32_t board_step(ctrl_instance_t *c, const float x[RLARM_STATE], float tau[RLARM_JOINTS]);
 
 /* The serial link (polled): send one byte; wait for one byte. */
 void board_putc(char c);

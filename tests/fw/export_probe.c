@@ -35,6 +35,11 @@ int main(void)
             for (uint32_t c = 0; c < t->size; c++)
                 printf(" %d", t->i16[f][c]);
             putchar('\n');
+        } else if (t->format == CTRL_FMT_I8 && t->i8[f]) {
+            printf("i8 %d %08x", f, bits(t->scale[f]));
+            for (uint32_t c = 0; c < t->size; c++)
+                printf(" %d", t->i8[f][c]);
+            putchar('\n');
         }
     }
     ctrl_instance_t c;
@@ -54,8 +59,11 @@ int main(void)
         /* the other format, with its pointers and scales in place */
         m[4].format = t->format == CTRL_FMT_F32 ? CTRL_FMT_I16 : CTRL_FMT_F32;
         for (int f = 0; f < RLARM_FUNCS; f++) {
-            m[4].f32[f] = (const float *)(const void *)t->i16[f];
-            m[4].i16[f] = (const int16_t *)(const void *)t->f32[f];
+            const void *a = t->f32[f] ? (const void *)t->f32[f]
+                            : t->i16[f] ? (const void *)t->i16[f] : (const void *)t->i8[f];
+            m[4].f32[f] = a;
+            m[4].i16[f] = a;
+            m[4].i8[f] = a;
             m[4].scale[f] = 1.0f;
         }
         printf("refused");

@@ -114,15 +114,15 @@ typedef struct {
     const char *adapt;                          /* --adapt: the scenario the arm learns on */
 } pil_opts_t;
 
-/* Table formats, in the order of CTRL_FMT_F32, CTRL_FMT_I16. */
-static const char *const formats[] = {"f32", "i16", NULL};
+/* Table formats, indexed by CTRL_FMT_F32, CTRL_FMT_I16, CTRL_FMT_I8. */
+static const char *const formats[] = {"f32", "i16", "i8", NULL};
 
 #define O(f) offsetof(pil_opts_t, f)
 static const cli_opt_t pil_opts[] = {
     {"--tables", CLI_STRING, "FILE", O(tables), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "trained tables (default runs/last/tables.bin)"},
     {"--format", CLI_ENUM, NULL, O(format), 0, 0, 0, formats, NULL, 0,
-     "the controller's tables: float32 or int16 quantized (default f32)"},
+     "the controller's tables: float32, int16 or int8 quantized (default f32)"},
     {"--firmware", CLI_STRING, "ELF", O(elf), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "also run ELF under qemu in closed loop: processor in the loop"},
     {"--qemu", CLI_STRING, "PATH", O(qemu), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
@@ -145,7 +145,7 @@ static const cli_opt_t pil_opts[] = {
 const cli_cmd_t cli_pil = {
     CMD, "the firmware's controller in closed loop (host, or qemu: PIL)",
     "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with the tables in\n"
-    "float32 or int16 from the fixed start set, on the host. With --firmware, also runs\n"
+    "float32, int16 or int8 from the fixed start set, on the host. With --firmware, also runs\n"
     "ELF under qemu (-M --machine) in closed loop and requires the same outcome, steps\n"
     "and torque bits at every start. --csv's flash_bytes: the mu tables, one per joint.\n"
     "--learn N runs ctrl_learn_step over N trials instead (rlarm_ctrl.h), from random\n"
@@ -185,7 +185,7 @@ int cmd_pil(int argc, char **argv)
     /* The descriptor, as the exporter writes it into the header. */
     static ctab_t ct;
     const uint32_t size = meta->layout.size;
-    ctab_build(&ct, &meta->layout, weights, meta->dt, o.format == 1 ? CTRL_FMT_I16 : CTRL_FMT_F32,
+    ctab_build(&ct, &meta->layout, weights, meta->dt, (uint32_t)o.format,
                CTAB_MU);
     const ctrl_tables_t *tab = &ct.tab;
     static pil_ctx_t ctx;
@@ -225,7 +225,7 @@ int cmd_pil(int argc, char **argv)
     eval_tally_t hc;
     eval_tally(starts, host_res, n, 0, &hc);
     if (csv) {
-        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * (unsigned)RLARM_JOINTS * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
+        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * (unsigned)RLARM_JOINTS * (tab->format == CTRL_FMT_F32 ? 4u : tab->format == CTRL_FMT_I16 ? 2u : 1u)),
                format, hc.success, hc.collision, hc.timeout, n);
         free(ctx.rec);
         return 0;

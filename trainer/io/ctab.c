@@ -22,6 +22,9 @@ void ctab_build(ctab_t *t, const cmac_layout_t *L, const float *w, float dt, uin
         if (format == CTRL_FMT_I16) {
             tab->scale[f] = ctrl_quantize_i16(w + f, RLARM_FUNCS, L->size, t->i16[f]);
             tab->i16[f] = t->i16[f];
+        } else if (format == CTRL_FMT_I8) {
+            tab->scale[f] = ctrl_quantize_i8(w + f, RLARM_FUNCS, L->size, t->i8[f]);
+            tab->i8[f] = t->i8[f];
         } else {
             for (uint32_t cell = 0; cell < L->size; cell++)
                 t->f32[f][cell] = w[cell * RLARM_FUNCS + f];
@@ -30,3 +33,11 @@ void ctab_build(ctab_t *t, const cmac_layout_t *L, const float *w, float dt, uin
     }
     tab->crc32 = ctrl_tables_crc32(tab);
 }
+
+#if RLARM_GOAL_INPUTS > 0
+void ctab_set_goal(ctab_t *t, const goal_geom_t *g)
+{
+    t->tab.goal = *g;
+    t->tab.crc32 = ctrl_tables_crc32(&t->tab);
+}
+#endif

@@ -29,7 +29,7 @@ void board_start(ctrl_instance_t *c)
     (void)c;
 }
 
-uint32_t board_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS])
+uint32_t board_step(ctrl_instance_t *c, const float x[RLARM_STATE], float tau[RLARM_JOINTS])
 {
     return ctrl_step(c, x, tau);
 }

@@ -29,7 +29,7 @@
 #define MB_POSTED 1u
 #define MB_DONE 2u
 static volatile uint32_t mb_state;
-static float mb_x[RLARM_INPUTS], mb_tau[RLARM_JOINTS];
+static float mb_x[RLARM_STATE], mb_tau[RLARM_JOINTS];
 static uint32_t mb_flags;
 
 /* 20 us .. 4295 s: TIM2 counts microseconds in 32 bits. */
@@ -57,10 +57,10 @@ void board_start(ctrl_instance_t *c)
     control_loop_start(c, RLARM_TABLES_DT_US);
 }
 
-uint32_t board_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[RLARM_JOINTS])
+uint32_t board_step(ctrl_instance_t *c, const float x[RLARM_STATE], float tau[RLARM_JOINTS])
 {
     (void)c; /* the loop steps the instance board_start gave it */
-    for (int i = 0; i < RLARM_INPUTS; i++)
+    for (int i = 0; i < RLARM_STATE; i++)
         mb_x[i] = x[i];
     __asm volatile("dmb" ::: "memory");
     mb_state = MB_POSTED;
@@ -81,12 +81,12 @@ uint32_t board_step(ctrl_instance_t *c, const float x[RLARM_INPUTS], float tau[R
     return flags;
 }
 
-int loop_sense(float x[RLARM_INPUTS])
+int loop_sense(float x[RLARM_STATE])
 {
     if (mb_state != MB_POSTED)
         return 0;
     __asm volatile("dmb" ::: "memory");
-    for (int i = 0; i < RLARM_INPUTS; i++)
+    for (int i = 0; i < RLARM_STATE; i++)
         x[i] = mb_x[i];
     return 1;
 }

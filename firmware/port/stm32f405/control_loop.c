@@ -34,7 +34,7 @@ void control_loop_start(ctrl_instance_t *c, uint32_t period_us)
 void TIM2_IRQHandler(void)
 {
     control_loop_stats_t *s = &control_loop_stats;
-    float x[RLARM_INPUTS], tau[RLARM_JOINTS];
+    float x[RLARM_STATE], tau[RLARM_JOINTS];
     TIM2_SR = ~TIM_SR_UIF; /* rc_w0: writing 0 clears UIF, 1 leaves the others */
     const uint32_t tick = s->ticks + 1u;
     s->ticks = tick;

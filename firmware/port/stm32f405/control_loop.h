@@ -36,7 +36,7 @@ typedef struct {
 extern control_loop_stats_t control_loop_stats;
 
 /* Provided by the application: see the top of this file. */
-int loop_sense(float x[RLARM_INPUTS]);
+int loop_sense(float x[RLARM_STATE]);
 void loop_actuate(const float tau[RLARM_JOINTS], uint32_t flags);
 
 /* Start TIM2 at one update every period_us (1..2^32 us) on controller c. */
