@@ -395,3 +395,18 @@ check-xtarget: $(XT)/xtarget_host $(XT)/xtarget.elf $(XT)/xtarget_rv32.elf | dep
 	        echo "check-xtarget: host and $$name agree on all $$(wc -l < $(XT)/host.txt) lines"; \
 	    else echo "check-xtarget: host and $$name differ:"; diff $(XT)/host.txt $(XT)/mcu.txt; exit 1; fi; \
 	done
+
+# ---- the goal build's controller (RLARM_GOAL_INPUTS = 2) ----------------------------
+# tests/goal/check_ctrl_goal.c on the core and the controller built as build/rlarm-goal
+# builds them: ctrl_set_dest, the goal inputs inside ctrl_step against goal_inputs,
+# bad sensors and destinations, ctrl_init's goal checks.
+CTRL_GOAL_DEFS := -DRLARM_GOAL_INPUTS=2 -DRLARM_CMAC_CAPACITY=262144u -DRLARM_CTRL_LEARN=1
+$(BUILD)/ctrl_goal: tests/goal/check_ctrl_goal.c $(CORE_SRC) $(CTRL_SRC) trainer/io/ctab.c $(FW_HDRS) \
+                    firmware/firmware.mk | deps-check
+	@mkdir -p $(dir $@)
+	$(CC) $(CORE_WARN) $(TEST_WARN) $(CFLAGS) $(FPFLAGS) $(CTRL_GOAL_DEFS) -Iinclude -Itrainer \
+	    $(filter %.c,$^) -o $@ $$(pkg-config --cflags --libs check) -lm
+.PHONY: check-ctrl-goal
+CHECK_EXTRA += check-ctrl-goal
+check-ctrl-goal: $(BUILD)/ctrl_goal
+	CK_FORK=no ./$(BUILD)/ctrl_goal

@@ -120,7 +120,7 @@
 #define RLARM_CTRL_TORQUE_MAX 20.0f /* Nm */
 #endif
 /* Goal builds: the largest accepted |D_x| and |D_y| of a destination, m (the
- * two-link arm reaches 0.6 m from the shoulder; a destination beyond its reach
+ * two-link arm reaches 0.48 m from the shoulder; a destination beyond its reach
  * is accepted and simply not reached). */
 #ifndef RLARM_CTRL_DEST_MAX
 #define RLARM_CTRL_DEST_MAX 1.0f
