@@ -362,12 +362,12 @@ check-fw-learn: $(BUILD)/rlarm $(CK)/hashed/tables.bin | deps-firmware deps-pil
 
 # ---- cross-target determinism ------------------------------------------------------
 # The same probe of the core's arithmetic (PCG32, Gaussian, logarithm, CMAC tiles,
-# learner updates; tests/fw/xtarget.c) built for the host, the Cortex-M4F (MPS2)
+# learner updates, the goal inputs' goal_sincosf and goal_tip; tests/fw/xtarget.c) built for the host, the Cortex-M4F (MPS2)
 # and RV32IMAFC (virt) and run under qemu, printing on the board's UART: the
 # outputs must be equal byte for byte.
 XT       := $(FW)/xtarget
 XT_CORE  := tests/fw/xtarget.c firmware/core/cmac.c firmware/core/learner.c \
-            firmware/core/prng.c
+            firmware/core/prng.c firmware/core/goal.c
 XT_APP   := $(XT_CORE) firmware/ctrl/ctrl.c tests/fw/xtarget_main.c
 $(XT)/xtarget_host: $(XT_CORE) tests/fw/xtarget_host.c tests/fw/xtarget.h firmware/firmware.mk
 	@mkdir -p $(dir $@)

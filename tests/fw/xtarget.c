@@ -1,13 +1,15 @@
 /* xtarget.c - see xtarget.h. Freestanding: it prints through the caller's emit. What it
  * covers: the PCG32 stream, the Gaussian and its logarithm, CMAC tiles (direct and
- * hashed, finite and not) and a few hundred learner updates, whose weights it
- * checksums. The reward is left out: it calls libm's expf, which need not agree
+ * hashed, finite and not), a few hundred learner updates, whose weights it
+ * checksums, and the goal inputs' kinematics (goal_sincosf over the arm's range,
+ * the quadrant edges, out to and beyond 1e4 rad, non-finite; goal_tip). The reward is left out: it calls libm's expf, which need not agree
  * to the last bit between glibc and newlib (it does not enter the greedy controller). */
 #include "xtarget.h"
 
 #include <stdint.h>
 
 #include "rlarm_cmac.h"
+#include "rlarm_goal.h"
 #include "rlarm_learner.h"
 #include "rlarm_prng.h"
 
@@ -148,9 +150,52 @@ static void probe_learner(void (*emit)(const char *))
     emit_words(emit, "learner", v, 4);
 }
 
+/* The bits of f, every NaN as the one quiet NaN: a NaN's sign and payload are the
+ * FPU's (x86 makes 0xffc00000, Arm and RISC-V 0x7fc00000); that it is NaN is the
+ * promise (rlarm_goal.h). */
+static uint32_t nan_bits(float f)
+{
+    return f != f ? 0x7fc00000u : fbits(f);
+}
+
+static void probe_goal(void (*emit)(const char *))
+{
+    /* angles: a sweep over [-8, 8] rad, multiples of pi/2 and their float neighbours,
+     * large and non-finite arguments (bits) */
+    static const uint32_t special[16] = {
+        0x3fc90fdbu, 0x3fc90fdau, 0x40490fdbu, 0xc0490fdbu, 0x4096cbe4u, 0x40c90fdbu, 0x461c3c00u,
+        0xc61c3c00u, 0x461c4000u, 0x00000000u, 0x80000000u, 0x00000001u, 0x7fc00000u, 0x7f800000u,
+        0xff800000u, 0x7f7fffffu};
+    uint32_t v[8];
+    for (int r = 0; r < 24; r++) {
+        for (int i = 0; i < 4; i++) {
+            const int n = 4 * r + i;
+            const float x = n < 80 ? -8.0f + 0.2037f * (float)n : from_bits(special[n - 80]);
+            float sn, cs;
+            goal_sincosf(x, &sn, &cs);
+            v[2 * i] = nan_bits(sn);
+            v[2 * i + 1] = nan_bits(cs);
+        }
+        emit_words(emit, "sincos", v, 8);
+    }
+    const goal_geom_t geom = {GOAL_ENC_ERROR, {0.23f, 0.25f}};
+    for (int r = 0; r < 4; r++) {
+        for (int i = 0; i < 4; i++) {
+            const float th[2] = {0.785398163f + 1.23f * (float)(4 * r + i) / 4.0f,
+                                 -2.35619449f + 1.17f * (float)(4 * r + i) / 4.0f};
+            float tip[2];
+            goal_tip(&geom, th, tip);
+            v[2 * i] = fbits(tip[0]);
+            v[2 * i + 1] = fbits(tip[1]);
+        }
+        emit_words(emit, "tip", v, 8);
+    }
+}
+
 void xtarget_probe(void (*emit)(const char *line))
 {
     probe_prng(emit);
     probe_tiles(emit);
     probe_learner(emit);
+    probe_goal(emit);
 }
