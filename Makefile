@@ -71,7 +71,7 @@ MAIN_O    := $(call obj,$(BUILD)/host,trainer/app/main.c)
 trainer_warn = $(if $(filter trainer/sim/%,$(1)),$(CORE_WARN),$(WARN))
 TEST_O    := $(call obj,$(BUILD)/host,$(TEST_SRC) tests/run_tests.c)
 
-.PHONY: all train check check-unit check-layers check-3link check-pin bench bench-host bench-lean clean deps-build deps-check
+.PHONY: all train check check-unit check-layers check-3link check-goal check-pin bench bench-host bench-lean clean deps-build deps-check
 all: $(BUILD)/rlarm
 
 deps-build:
@@ -123,14 +123,35 @@ $(BUILD)/host3/trainer/%.o: trainer/%.c Makefile | deps-build
 $(BUILD)/rlarm3: $(J3_MAIN_O) $(J3_O)
 	$(CC) $(CFLAGS) $^ -o $@ -lm
 
+# ---- the goal-conditioned trainer: the destination as two more CMAC inputs -------
+# build/rlarm-goal (preset goal, Section 9.2) is the two-link arm with
+# RLARM_GOAL_INPUTS = 2: the CMAC input is the joint state and the destination
+# (rlarm_goal.h); its 6-D tiles are hashed into 2^18 cells by default. The sensor
+# supervisor (rlarm_super.h) checks joint states only: off, as in build/rlarm3.
+GOAL_DEFS   := -DRLARM_GOAL_INPUTS=2 -DRLARM_CMAC_CAPACITY=262144u -DRLARM_CTRL_SUPER=0
+GOAL_SRC    := $(CORE_SRC) $(CTRL_SRC) $(SIM_SRC) $(LEARN_SRC) $(IO_SRC) $(APP_SRC)
+GOAL_O      := $(call obj,$(BUILD)/hostg,$(GOAL_SRC))
+GOAL_MAIN_O := $(call obj,$(BUILD)/hostg,trainer/app/main.c)
+
+$(BUILD)/hostg/firmware/%.o: firmware/%.c Makefile | deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(CORE_WARN) $(HOST_CFLAGS) $(GOAL_DEFS) $(FW_INC) -c $< -o $@
+
+$(BUILD)/hostg/trainer/%.o: trainer/%.c Makefile | deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(call trainer_warn,$<) $(HOST_CFLAGS) $(GOAL_DEFS) $(INC) -c $< -o $@
+
+$(BUILD)/rlarm-goal: $(GOAL_MAIN_O) $(GOAL_O)
+	$(CC) $(CFLAGS) $^ -o $@ -lm
+
 # ---- train: the quick start's main job --------------------------------------
 # Replaces the run in $(OUT); runs/last points at the latest one. SCENARIO=FILE trains
 # (and evaluates) another scenario, e.g. tools/scenarios/soft-arrival.txt.
 TRAIN_FLAGS ?=
 SCENARIO ?=
 SCN_FLAG = $(if $(SCENARIO),--scenario $(SCENARIO))
-# Presets named *-3link train with build/rlarm3.
-RLARM_BIN = $(BUILD)/$(if $(filter %-3link,$(CASE)),rlarm3,rlarm)
+# Presets named *-3link train with build/rlarm3, the preset goal with build/rlarm-goal.
+RLARM_BIN = $(BUILD)/$(if $(filter %-3link,$(CASE)),rlarm3,$(if $(filter goal,$(CASE)),rlarm-goal,rlarm))
 train: $(RLARM_BIN)
 	./$(RLARM_BIN) train --preset $(CASE) --seed $(SEED) --out $(OUT) --force $(SCN_FLAG) $(TRAIN_FLAGS)
 	@mkdir -p runs && ln -sfn $(abspath $(OUT)) runs/last
@@ -182,6 +203,16 @@ check-3link: $(BUILD)/three_link $(BUILD)/three_link_arm
 	CK_FORK=no ./$(BUILD)/three_link
 	CK_FORK=no ./$(BUILD)/three_link_arm
 CHECK_EXTRA += check-3link
+
+# The goal trainer's tests (tests/goal/check_goal_train.c) on the objects of
+# build/rlarm-goal, and a resume that must give the tables of an unbroken run.
+$(BUILD)/goal_train: tests/goal/check_goal_train.c $(GOAL_O) Makefile | deps-check
+	$(CC) $(WARN) $(TEST_WARN) $(HOST_CFLAGS) $(GOAL_DEFS) $(INC) $$(pkg-config --cflags check) \
+	    $(filter %.c %.o,$^) -o $@ $$(pkg-config --libs check) -lm
+check-goal: $(BUILD)/goal_train $(BUILD)/rlarm-goal
+	CK_FORK=no ./$(BUILD)/goal_train
+	sh tests/goal/resume.sh ./$(BUILD)/rlarm-goal $(BUILD)/goal-resume
+CHECK_EXTRA += check-goal
 
 # The numbers of training, pinned: tables and log CRCs of three short runs
 # (tests/pinned.txt). A change that moves them must update the pins and say why.
