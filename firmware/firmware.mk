@@ -42,7 +42,7 @@ FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
 # (on the include path) as compile-time constants; the host, and the probes that
 # link ctrl.c without tables, keep the run-time path.
 FW_FIXED     := -DRLARM_CTRL_FIXED=1
-FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
+FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/goal.c firmware/core/learner.c firmware/core/prng.c \
                 firmware/core/reward.c firmware/ctrl/ctrl.c firmware/ctrl/super.c
 FW_APP_SRC   := firmware/pil/pil.c firmware/pil/bench.c
 CM_PORT      := firmware/port/cortex-m
@@ -410,3 +410,52 @@ $(BUILD)/ctrl_goal: tests/goal/check_ctrl_goal.c $(CORE_SRC) $(CTRL_SRC) trainer
 CHECK_EXTRA += check-ctrl-goal
 check-ctrl-goal: $(BUILD)/ctrl_goal
 	CK_FORK=no ./$(BUILD)/ctrl_goal
+
+# ---- goal images: the destination as input (RLARM_GOAL_INPUTS = 2) -------------------
+#   make firmware-goal   build/fw/goal-{f32,i16,i8}/rlarm_fw.elf (MPS2 AN386) from
+#                        EXPORT_TABLES_GOAL (a run of build/rlarm-goal; trained first if
+#                        missing): the mu tables, the goal geometry, ctrl_set_dest on "D"
+#   make pil-goal        each under qemu in closed loop with build/rlarm-goal over the
+#                        first PIL_GOAL_STARTS (start, D) pairs of the goal evaluation set
+#   make check-fw-goal   (make check) both on 10-cycle goal tables of 2^16 cells: export,
+#                        the three images, PIL bit-equal over PIL_GOAL_CHECK pairs each
+EXPORT_TABLES_GOAL ?= runs/goal-s1/tables.bin
+FWG_VARIANTS := goal-f32 goal-i16 goal-i8
+FWG_DEFS     := -DRLARM_GOAL_INPUTS=2 -DRLARM_CMAC_CAPACITY=262144u
+PIL_GOAL_STARTS ?= 200
+PIL_GOAL_CHECK  ?= 100
+$(foreach f,f32 i16 i8,$(eval FW_EXPORT_goal-$(f) := --format $(f) --functions mu))
+$(foreach v,$(FWG_VARIANTS),$(eval $(call fw_export_rule,$(FW)/$(v),$(EXPORT_TABLES_GOAL),$(FW_EXPORT_$(v)))))
+$(foreach v,$(FWG_VARIANTS),$(eval $(call fw_image_rule,$(FW)/$(v),$(FW)/$(v),mps2,$(FWG_DEFS))))
+FWG_ELFS := $(foreach v,$(FWG_VARIANTS),$(FW)/$(v)/rlarm_fw.elf)
+
+runs/goal-s1/tables.bin:
+	$(MAKE) train CASE=goal SEED=1
+
+.PHONY: firmware-goal pil-goal check-fw-goal
+firmware-goal: $(FWG_ELFS)
+	@for v in $(FWG_VARIANTS); do \
+	    echo "== $(FW)/$$v/rlarm_fw.elf (goal inputs, tables $${v#goal-}, mu)"; \
+	    $(PYTHON) tools/fw_report.py size $(FW)/$$v; \
+	    $(PYTHON) tools/fw_report.py stack $(FW)/$$v ctrl_step; \
+	done
+
+pil-goal: $(BUILD)/rlarm-goal $(FWG_ELFS)
+	@if ! command -v $(QEMU_ARM) >/dev/null 2>&1; then \
+	    echo "pil-goal: SKIPPED: $(QEMU_ARM) not found (sh tools/deps.sh pil installs it)"; exit 0; fi; \
+	for v in $(FWG_VARIANTS); do \
+	    ./$(BUILD)/rlarm-goal pil --tables $(EXPORT_TABLES_GOAL) --format $${v#goal-} \
+	        --firmware $(FW)/$$v/rlarm_fw.elf --qemu $(QEMU_ARM) --starts $(PIL_GOAL_STARTS) $(PIL_ARGS) || exit 1; \
+	done
+
+$(CK)/goal/tables.bin: $(BUILD)/rlarm-goal
+	@mkdir -p $(dir $@)
+	./$(BUILD)/rlarm-goal train --preset goal --cycles $(CK_CYCLES) --size 65536 --out $(dir $@) --force >/dev/null
+
+CHECK_EXTRA += check-fw-goal
+check-fw-goal: $(BUILD)/rlarm-goal $(CK)/goal/tables.bin | deps-firmware deps-pil
+	@$(MAKE) --no-print-directory firmware-goal EXPORT_TABLES_GOAL=$(CK)/goal/tables.bin \
+	    FW=$(CK)/goal/fw > $(CK)/goal/fw.log 2>&1 || { cat $(CK)/goal/fw.log; exit 1; }
+	@grep -E '^(==|flash)' $(CK)/goal/fw.log
+	@$(MAKE) --no-print-directory pil-goal EXPORT_TABLES_GOAL=$(CK)/goal/tables.bin \
+	    FW=$(CK)/goal/fw PIL_GOAL_STARTS=$(PIL_GOAL_CHECK)

@@ -63,7 +63,7 @@ IMAGES = (("f32", "arm"), ("i16", "arm"), ("stm32-f32", "arm"), ("stm32-i16", "a
           ("learn", "arm"), ("rv", "rv"))
 # The reward (trainer-side: no image links it; the image check proves it) calls libm.
 LIBM_REWARD = {"expf", "fabsf"}
-CORE_OBJS = ("core/agent.o", "core/cmac.o", "core/learner.o", "core/prng.o", "core/reward.o",
+CORE_OBJS = ("core/agent.o", "core/cmac.o", "core/goal.o", "core/learner.o", "core/prng.o", "core/reward.o",
              "ctrl/ctrl.o", "ctrl/super.o")
 FAILS = []
 PIL_SHORT = 20  # starts of the short PIL runs (STM32F405, RISC-V)

@@ -8,7 +8,10 @@
  * stdio (our pipes); every control step the host sends the state as the hex of
  * its float bits ("S x0 x1 x2 x3", two more words per further joint), the firmware
  * answers "T tau0 tau1 flags" (a torque word per joint, then the flags),
- * the host integrates. Start by start, outcome, steps and every torque's bits must
+ * the host integrates. Goal builds (build/rlarm-goal) run the goal evaluation set's
+ * (start, D) pairs: whenever a pair's destination changes, the host controller
+ * gets it by ctrl_set_dest and the firmware by "D dx dy" (the float D of the
+ * trainer's goal inputs). Start by start, outcome, steps and every torque's bits must
  * equal the host reference's; any difference fails the command (exit 1).
  */
 #include <stddef.h>
@@ -45,14 +48,37 @@ typedef struct {
     pil_link_t link;       /* PIL: the firmware under qemu */
     long mismatches;       /* steps whose torques or flags differ */
     long steps_checked;    /* steps compared */
+#if RLARM_GOAL_INPUTS > 0
+    float fw_dest[2];      /* the destination the firmware has, when fw_has_dest */
+    int fw_has_dest;
+#endif
 } pil_ctx_t;
+
+#if RLARM_GOAL_INPUTS > 0
+/* The trial's destination as the trainer's goal inputs take it (float), 1 when it is
+ * not have[0..1] (or have_it is 0): the controller must be told. */
+static int dest_changed(const double dest[2], const float have[2], int have_it, float d[2])
+{
+    d[0] = (float)dest[0];
+    d[1] = (float)dest[1];
+    return !have_it || pil_f2u(d[0]) != pil_f2u(have[0]) || pil_f2u(d[1]) != pil_f2u(have[1]);
+}
+#endif
 
 static int host_policy(void *vctx, const arm_state_t *s, const double dest[2],
                        double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
-    (void)dest;
     float x[RLARM_INPUTS], t[RLARM_JOINTS];
+#if RLARM_GOAL_INPUTS > 0
+    float d[2];
+    if (dest_changed(dest, c->ctrl.dest, (int)c->ctrl.have_dest, d) &&
+        ctrl_set_dest(&c->ctrl, d) != CTRL_OK)
+        return cli_fail(CMD, 3, "start %d: ctrl_set_dest refused D = (%g, %g)", c->start,
+                        (double)d[0], (double)d[1]);
+#else
+    (void)dest;
+#endif
     trainer_input(s, x);
     const uint32_t flags = ctrl_step(&c->ctrl, x, t);
     if (c->step < c->max_steps) {
@@ -74,10 +100,23 @@ static int pil_policy(void *vctx, const arm_state_t *s, const double dest[2],
                       double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
-    (void)dest;
     float x[RLARM_INPUTS];
     char line[128];
     uint32_t tf[PIL_WORDS];
+#if RLARM_GOAL_INPUTS > 0
+    float d[2];
+    if (dest_changed(dest, c->fw_dest, c->fw_has_dest, d)) {
+        const int drc = pil_link_dest(&c->link, d);
+        if (drc != PIL_OK)
+            return cli_fail(CMD, 3, "start %d: the firmware's destination: %s", c->start,
+                            pil_strerror(drc));
+        c->fw_dest[0] = d[0];
+        c->fw_dest[1] = d[1];
+        c->fw_has_dest = 1;
+    }
+#else
+    (void)dest;
+#endif
     trainer_input(s, x);
     const int rc = pil_link_step(&c->link, x, tf, line, sizeof line);
     if (rc == PIL_E_SILENT)
@@ -176,6 +215,8 @@ int cmd_pil(int argc, char **argv)
     const eval_start_t *starts = set.starts;
     const int n = set.n < (int)o.starts ? set.n : (int)o.starts;
     if (o.learn) {
+        if (RLARM_GOAL_INPUTS > 0) /* pil_learn's episodes have no destination to give */
+            return cli_error(CMD, "--learn: not in a goal build (the destination is an input)");
         static scenario_t arm;
         char err[512];
         arm = *scn;
@@ -189,8 +230,10 @@ int cmd_pil(int argc, char **argv)
     /* The descriptor, as the exporter writes it into the header. */
     static ctab_t ct;
     const uint32_t size = meta->layout.size;
-    ctab_build(&ct, &meta->layout, weights, meta->dt, (uint32_t)o.format,
-               CTAB_MU);
+    ctab_build(&ct, &meta->layout, weights, meta->dt, (uint32_t)o.format, CTAB_MU);
+#if RLARM_GOAL_INPUTS > 0
+    ctab_set_goal(&ct, &meta->goal);
+#endif
     const ctrl_tables_t *tab = &ct.tab;
     static pil_ctx_t ctx;
     ctrl_limits_t lim;
@@ -260,11 +303,11 @@ int cmd_pil(int argc, char **argv)
         cli_error(CMD, "%s: unexpected banner '%s': %s", elf, line, pil_strerror(brc));
         bad = 1;
     } else if (pil_file_crc(tables, &crc) != 0 || bn.crc != crc ||
-               bn.layout_id != pil_layout_id(&meta->layout) || bn.format != tab->format ||
+               bn.layout_id != pil_layout_id(&meta->layout, &meta->goal) || bn.format != tab->format ||
                bn.size != size) {
         cli_error(CMD, "%s was built from other tables or format (banner '%s'; %s: crc %08x "
                   "layout %08x format %u)",
-                  elf, line, tables, (unsigned)crc, (unsigned)pil_layout_id(&meta->layout),
+                  elf, line, tables, (unsigned)crc, (unsigned)pil_layout_id(&meta->layout, &meta->goal),
                   (unsigned)tab->format);
         bad = 1;
     }

@@ -83,7 +83,7 @@ static int check_banner(learn_ctx_t *c, const pil_learn_t *o)
     if (rc != 0 || !strstr(line, " learn=1"))
         return cli_error(c->cmd, "%s: not a learn image (banner '%s')", o->elf, line);
     if (pil_file_crc(o->tables, &crc) != 0 || bn.crc != crc ||
-        bn.layout_id != pil_layout_id(&o->meta->layout) || bn.format != CTRL_FMT_F32)
+        bn.layout_id != pil_layout_id(&o->meta->layout, &o->meta->goal) || bn.format != CTRL_FMT_F32)
         return cli_error(c->cmd, "%s was built from other tables (banner '%s')", o->elf, line);
     return 0;
 }

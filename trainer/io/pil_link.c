@@ -188,7 +188,7 @@ int pil_link_reset(pil_link_t *l)
 static int exchange(pil_link_t *l, char cmd, const uint32_t *words, int n,
                     uint32_t tf[PIL_WORDS], char *line, size_t cap)
 {
-    char out[16 + 9 * (RLARM_INPUTS + 2)];
+    char out[16 + 9 * (RLARM_STATE + 2)];
     int len = snprintf(out, sizeof out, "%c", cmd);
     for (int i = 0; i < n; i++)
         len += snprintf(out + len, sizeof out - (size_t)len, " %08x", (unsigned)words[i]);
@@ -198,24 +198,33 @@ static int exchange(pil_link_t *l, char cmd, const uint32_t *words, int n,
     return parse_hex_fields(line, "T", NULL, PIL_WORDS, tf) != 0 ? -2 : 0;
 }
 
-int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[PIL_WORDS],
+int pil_link_step(pil_link_t *l, const float x[RLARM_STATE], uint32_t tf[PIL_WORDS],
                   char *line, size_t cap)
 {
-    uint32_t w[RLARM_INPUTS];
-    for (int i = 0; i < RLARM_INPUTS; i++)
+    uint32_t w[RLARM_STATE];
+    for (int i = 0; i < RLARM_STATE; i++)
         w[i] = pil_f2u(x[i]);
-    return exchange(l, 'S', w, RLARM_INPUTS, tf, line, cap);
+    return exchange(l, 'S', w, RLARM_STATE, tf, line, cap);
 }
 
-int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end,
+int pil_link_dest(pil_link_t *l, const float d[2])
+{
+    char out[32], line[64];
+    snprintf(out, sizeof out, "D %08x %08x\n", (unsigned)pil_f2u(d[0]), (unsigned)pil_f2u(d[1]));
+    if (fw_send(l, out) != 0 || fw_line(l, line, sizeof line) != 0)
+        return PIL_E_SILENT;
+    return strcmp(line, "OK") != 0 ? PIL_E_PROTOCOL : PIL_OK;
+}
+
+int pil_link_learn(pil_link_t *l, const float x[RLARM_STATE], float r, int end,
                    uint32_t tf[PIL_WORDS], char *line, size_t cap)
 {
-    uint32_t w[RLARM_INPUTS + 2];
-    for (int i = 0; i < RLARM_INPUTS; i++)
+    uint32_t w[RLARM_STATE + 2];
+    for (int i = 0; i < RLARM_STATE; i++)
         w[i] = pil_f2u(x[i]);
-    w[RLARM_INPUTS] = pil_f2u(r);
-    w[RLARM_INPUTS + 1] = (uint32_t)end;
-    return exchange(l, 'L', w, RLARM_INPUTS + 2, tf, line, cap);
+    w[RLARM_STATE] = pil_f2u(r);
+    w[RLARM_STATE + 1] = (uint32_t)end;
+    return exchange(l, 'L', w, RLARM_STATE + 2, tf, line, cap);
 }
 
 int pil_link_weights(pil_link_t *l, uint32_t *crc, char *line, size_t cap)
@@ -244,9 +253,10 @@ int pil_link_stop(pil_link_t *l)
     return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
-uint32_t pil_layout_id(const cmac_layout_t *L)
+uint32_t pil_layout_id(const cmac_layout_t *L, const goal_geom_t *g)
 {
-    unsigned char b[12 + 12 * RLARM_INPUTS], *p = b;
+    /* K, size, hashed; lo, width, q; in goal builds enc and the links */
+    unsigned char b[12 + 12 * RLARM_INPUTS + (RLARM_GOAL_INPUTS ? 4 + 4 * RLARM_JOINTS : 0)], *p = b;
     const uint32_t head[3] = {RLARM_CMAC_K, L->size, L->hashed};
     for (int i = 0; i < 3; i++, p += 4)
         for (int k = 0; k < 4; k++)
@@ -259,6 +269,15 @@ uint32_t pil_layout_id(const cmac_layout_t *L)
             for (int k = 0; k < 4; k++)
                 p[k] = (unsigned char)(u >> (8 * k));
         }
+#if RLARM_GOAL_INPUTS > 0
+    for (int i = 0; i <= RLARM_JOINTS; i++, p += 4) {
+        const uint32_t u = i == 0 ? g->enc : pil_f2u(g->link[i - 1]);
+        for (int k = 0; k < 4; k++)
+            p[k] = (unsigned char)(u >> (8 * k));
+    }
+#else
+    (void)g;
+#endif
     return ctrl_crc32(0, b, sizeof b);
 }
 

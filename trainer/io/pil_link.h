@@ -6,7 +6,9 @@
  *   firmware: "RLARM-PIL 1 fmt=F layout=L crc=C size=N ..." once at start (hex)
  *   host "R"                 -> "OK"             a new trial (ctrl_reset)
  *   host "S x0 x1 x2 x3"     -> "T tau0 tau1 flags"   one control step: the hex of
- *                                                the float bits in and out
+ *                                                the float bits in and out (the
+ *                                                RLARM_STATE joint readings)
+ *   host "D dx dy"           -> "OK" or "E"      goal images: ctrl_set_dest
  *   host "L x0 x1 x2 x3 r e" -> "T tau0 tau1 flags"   one on-line learning step
  *                                                (learn images; e = AGENT_GO/TERMINAL/TIMEOUT)
  *   host "W"                 -> "W crc"          ctrl_crc32 of the RAM weight table
@@ -19,6 +21,7 @@
 #include <stdint.h>
 #include <sys/types.h>
 #include "rlarm_cmac.h"
+#include "rlarm_goal.h"
 
 #define PIL_TIMEOUT_MS 20000 /* longest wait for one line from the firmware */
 /* words of a "T" answer: the torques' bits, then the flags (three joints: 4) */
@@ -63,16 +66,20 @@ int pil_link_banner(pil_link_t *l, pil_banner_t *b, char *line, size_t cap);
 /* "R" -> "OK". PIL_OK, PIL_E_SILENT or PIL_E_PROTOCOL. */
 int pil_link_reset(pil_link_t *l);
 
-/* One control step: send the inputs x, receive tf = {tau0 bits, tau1 bits, [tau2 bits,]
- * flags}.
+/* One control step: send the joint readings x, receive tf = {tau0 bits, tau1 bits,
+ * [tau2 bits,] flags}.
  * The line received is left in line (cap bytes). PIL_OK, PIL_E_SILENT, or
  * PIL_E_PROTOCOL when the answer is not a "T" line. */
-int pil_link_step(pil_link_t *l, const float x[RLARM_INPUTS], uint32_t tf[PIL_WORDS],
+int pil_link_step(pil_link_t *l, const float x[RLARM_STATE], uint32_t tf[PIL_WORDS],
                   char *line, size_t cap);
+
+/* A goal image's destination: "D dx dy" -> "OK". PIL_OK, PIL_E_SILENT, or
+ * PIL_E_PROTOCOL when the firmware refused it ("E") or answered something else. */
+int pil_link_dest(pil_link_t *l, const float d[2]);
 
 /* One on-line learning step (ctrl_learn_step on a learn image): x, the reward r
  * and the trial's end code (AGENT_*); returns as pil_link_step. */
-int pil_link_learn(pil_link_t *l, const float x[RLARM_INPUTS], float r, int end,
+int pil_link_learn(pil_link_t *l, const float x[RLARM_STATE], float r, int end,
                    uint32_t tf[PIL_WORDS], char *line, size_t cap);
 
 /* "W" -> "W crc": ctrl_crc32 over the learn image's RAM weight table (its bytes, as
@@ -84,8 +91,9 @@ int pil_link_weights(pil_link_t *l, uint32_t *crc, char *line, size_t cap);
  * with status 0, else 0. */
 int pil_link_stop(pil_link_t *l);
 
-/* CRC-32 of the layout as tools/rlarm_export.py's RLARM_TABLES_LAYOUT_ID. */
-uint32_t pil_layout_id(const cmac_layout_t *L);
+/* CRC-32 of the layout as tools/rlarm_export.py's RLARM_TABLES_LAYOUT_ID (goal
+ * builds: with the goal geometry g; not read in the others, may be NULL). */
+uint32_t pil_layout_id(const cmac_layout_t *L, const goal_geom_t *g);
 
 /* The CRC-32 stored at the end of a tables file. 0, or -1. */
 int pil_file_crc(const char *path, uint32_t *crc);
