@@ -42,6 +42,8 @@ FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
 # (on the include path) as compile-time constants; the host, and the probes that
 # link ctrl.c without tables, keep the run-time path.
 FW_FIXED     := -DRLARM_CTRL_FIXED=1
+# The goal images' configuration (build/rlarm-goal's: two goal inputs, 2^18 capacity).
+FWG_DEFS     := -DRLARM_GOAL_INPUTS=2 -DRLARM_CMAC_CAPACITY=262144u
 FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/goal.c firmware/core/learner.c firmware/core/prng.c \
                 firmware/core/reward.c firmware/ctrl/ctrl.c firmware/ctrl/super.c
 FW_APP_SRC   := firmware/pil/pil.c firmware/pil/bench.c
@@ -69,9 +71,10 @@ EXPORT_FUNCS  ?= mu
 EXPORT        := $(PYTHON) tools/rlarm_export.py
 
 # Firmware variants: NAME -> export options and extra compile flags.
-FW_VARIANTS     := f32 i16
+FW_VARIANTS     := f32 i16 i8
 FW_EXPORT_f32   := --format f32 --functions $(EXPORT_FUNCS)
 FW_EXPORT_i16   := --format i16 --functions $(EXPORT_FUNCS)
+FW_EXPORT_i8    := --format i8 --functions $(EXPORT_FUNCS)
 FW_EXPORT_learn := --format f32 --functions all
 FW_DEFS_learn   := -DRLARM_CTRL_LEARN=1
 
@@ -229,7 +232,7 @@ pil: $(BUILD)/rlarm $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf
 # are checked against their budgets.
 BENCH_STEPS ?= 200
 BENCH_HASHED_TABLES ?= $(CK)/hashed/tables.bin
-BENCH_VARIANTS := f32 i16 hf32 hi16
+BENCH_VARIANTS := f32 i16 i8 hf32 hi16 hi8
 # m4-super: the Cortex-M4F -O2 step with the sensor supervisor (on by default in
 # the PIL images and in a user's build); the other images count the greedy step
 # alone (-DRLARM_CTRL_SUPER=0), which the targets are for, so that the
@@ -237,7 +240,8 @@ BENCH_VARIANTS := f32 i16 hf32 hi16
 BENCH_CPUS     := m4 m4-super m4-Os m7 m0
 FW_EXPORT_hf32 := $(FW_EXPORT_f32)
 FW_EXPORT_hi16 := $(FW_EXPORT_i16)
-$(foreach v,hf32 hi16,$(eval $(call fw_export_rule,$(FW)/$(v),$(BENCH_HASHED_TABLES),$(FW_EXPORT_$(v)))))
+FW_EXPORT_hi8  := $(FW_EXPORT_i8)
+$(foreach v,hf32 hi16 hi8,$(eval $(call fw_export_rule,$(FW)/$(v),$(BENCH_HASHED_TABLES),$(FW_EXPORT_$(v)))))
 BENCH_ARCH_m4    := $(ARM_ARCH)
 BENCH_ARCH_m4-super := $(ARM_ARCH)
 BENCH_ARCH_m4-Os := $(ARM_ARCH) -Os
@@ -252,6 +256,8 @@ BENCH_NAME_f32   := f32 direct
 BENCH_NAME_i16   := i16 direct
 BENCH_NAME_hf32  := f32 hashed 4096
 BENCH_NAME_hi16  := i16 hashed 4096
+BENCH_NAME_i8    := i8 direct
+BENCH_NAME_hi8   := i8 hashed 4096
 # The issue's targets and aims, Cortex-M4F at -O2 (instructions per step).
 BENCH_GOAL_m4_f32  := --target 150 --aim 125
 BENCH_GOAL_m4_i16  := --target 135 --aim 115
@@ -273,7 +279,16 @@ endef
 $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(eval $(call bench_rule,$(c),$(v)))))
 # and the three-link ones (bench-fw-3link)
 $(foreach v,$(FW3_VARIANTS),$(eval $(call bench_rule,m4,$(v))))
-BENCH_ELFS := $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(FW)/bench/$(c)/$(v)/bench.elf))
+# and the goal ones: Cortex-M4F -O2, the goal tables of make check (2^16 cells, hashed;
+# the count does not depend on the weights), the same step with the goal inputs
+BENCHG_VARIANTS := hg-f32 hg-i16 hg-i8
+BENCH_GOAL_TABLES ?= $(CK)/goal/tables.bin
+$(foreach f,f32 i16 i8,$(eval FW_EXPORT_hg-$(f) := --format $(f) --functions mu)$(eval BENCH_DEFS_hg-$(f) := $(FWG_DEFS)))
+$(foreach v,$(BENCHG_VARIANTS),$(eval $(call fw_export_rule,$(FW)/$(v),$(BENCH_GOAL_TABLES),$(FW_EXPORT_$(v)))))
+$(foreach v,$(BENCHG_VARIANTS),$(eval $(call bench_rule,m4,$(v))))
+$(foreach v,$(BENCHG_VARIANTS),$(eval $(call fw_image_rule,$(FW)/$(v),$(FW)/$(v),mps2,$(FWG_DEFS))))
+BENCH_ELFS := $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(FW)/bench/$(c)/$(v)/bench.elf)) \
+              $(foreach v,$(BENCHG_VARIANTS),$(FW)/bench/m4/$(v)/bench.elf $(FW)/$(v)/rlarm_fw.elf)
 
 BENCH_EXTRA += bench-fw
 bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps-pil
@@ -287,14 +302,54 @@ bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps
 	        || st=1;)) exit $$st
 	$(PYTHON) tools/fw_report.py counter $(FW)/rv/rlarm_fw.elf --qemu $(QEMU_RV) --machine virt \
 	    --steps $(BENCH_STEPS) --label "RISC-V virt f32 direct"
+	@st=0; for v in $(BENCHG_VARIANTS); do \
+	    $(PYTHON) tools/fw_report.py bench $(FW)/bench/m4/$$v/bench.elf --qemu $(QEMU_ARM) \
+	        --machine mps2-an386 --steps $(BENCH_STEPS) --label "m4 goal $${v#hg-} hashed 65536" \
+	        --f405 $(FW)/$$v/rlarm_tables_gen.h || st=1; \
+	    $(PYTHON) tools/fw_report.py size $(FW)/$$v || st=1; \
+	done; exit $$st
 
 # ---- table-size study -------------------------------------------------------------
 # Case 2 trained into 20736 (direct), 16384, 8192 and 4096 cells; the greedy
 # evaluation of float and int16 tables (host, the controller's code) and the flash
 # bytes of the mu tables of each. TS_CYCLES=200 is the paper's length.
+#
+# CASE=goal: the goal preset (build/rlarm-goal, its default 600 cycles) hashed into
+# TSG_SIZES cells; each table evaluated by `rlarm-goal eval` (the goal set) as float,
+# and as the controller's int16 and int8 values (tools/rlarm_export.py --dequantized:
+# the exporter's integers times the scale); tools/tablesize.py makes each row: flash
+# bytes of the mu tables, success over the reachable random (start, D) pairs and over
+# the destination grid's. The trained tables are kept (TSG_RETRAIN=1 trains anew).
 TS_CYCLES ?= 200
 TS_SIZES  ?= direct 16384 8192 4096 2048 1024 512
 TS_DIR    := runs/tablesize
+TSG_SIZES ?= 16384 65536 262144
+TSG_DIR   := runs/tablesize-goal
+TSG_RETRAIN ?=
+ifeq ($(CASE),goal)
+tablesize: $(BUILD)/rlarm-goal
+	@mkdir -p $(TSG_DIR)
+	@$(PYTHON) tools/tablesize.py --header > $(TSG_DIR)/tablesize.csv.tmp
+	@set -e; for s in $(TSG_SIZES); do \
+	    d=$(TSG_DIR)/size$$s; \
+	    if [ -n "$(TSG_RETRAIN)" ] || [ ! -f $$d/tables.bin ]; then \
+	        nice -n 5 ./$(BUILD)/rlarm-goal train --preset goal --seed $(SEED) --size $$s \
+	            --out $$d --force > $$d.train.log 2>&1 || { cat $$d.train.log; exit 1; }; fi; \
+	    for f in f32 i16 i8; do \
+	        t=$$d/tables.bin; \
+	        if [ $$f != f32 ]; then t=$$d/tables-$$f.bin; \
+	            $(EXPORT) $$d/tables.bin -o $$d/rlarm_tables_$$f.h --format $$f --functions mu \
+	                --dequantized $$t > /dev/null; fi; \
+	        mkdir -p $$d/eval-$$f; \
+	        ./$(BUILD)/rlarm-goal eval --tables $$t --out $$d/eval-$$f > $$d/eval-$$f.log 2>&1 || \
+	            { cat $$d/eval-$$f.log; exit 1; }; \
+	        $(PYTHON) tools/tablesize.py --eval $$d/eval-$$f/eval.csv --size $$s --format $$f \
+	            >> $(TSG_DIR)/tablesize.csv.tmp; \
+	    done; \
+	done
+	@mv $(TSG_DIR)/tablesize.csv.tmp $(TSG_DIR)/tablesize.csv
+	@column -s, -t $(TSG_DIR)/tablesize.csv
+else
 tablesize: $(BUILD)/rlarm
 	@mkdir -p $(TS_DIR)
 	@echo "size_cells,flash_bytes,format,successes,collisions,timeouts,starts" > $(TS_DIR)/tablesize.csv.tmp
@@ -309,6 +364,7 @@ tablesize: $(BUILD)/rlarm
 	done
 	@mv $(TS_DIR)/tablesize.csv.tmp $(TS_DIR)/tablesize.csv
 	@column -s, -t $(TS_DIR)/tablesize.csv
+endif
 
 # ---- on-device adaptation -------------------------------------------------------------
 # The learn image (all five functions in float, hashed into LA_SIZES cells) starts from
@@ -421,7 +477,6 @@ check-ctrl-goal: $(BUILD)/ctrl_goal
 #                        the three images, PIL bit-equal over PIL_GOAL_CHECK pairs each
 EXPORT_TABLES_GOAL ?= runs/goal-s1/tables.bin
 FWG_VARIANTS := goal-f32 goal-i16 goal-i8
-FWG_DEFS     := -DRLARM_GOAL_INPUTS=2 -DRLARM_CMAC_CAPACITY=262144u
 PIL_GOAL_STARTS ?= 200
 PIL_GOAL_CHECK  ?= 100
 $(foreach f,f32 i16 i8,$(eval FW_EXPORT_goal-$(f) := --format $(f) --functions mu))

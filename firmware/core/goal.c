@@ -22,9 +22,12 @@ void goal_sincosf(float x, float *s, float *c)
         *s = *c = (x - x) / (x - x); /* NaN, raised without libm */
         return;
     }
-    /* the nearest integer to x / (pi/2); |x| < 1e4 keeps the conversion defined */
+    /* the nearest integer to x / (pi/2); |x| < 1e4 keeps the conversion defined. The
+     * half takes t's sign bit (-0 gives -0.5: n = 0 all the same), and the quadrant
+     * below is chosen with integer masks: no branch on x, so that the control step
+     * takes the same instructions for every accepted reading. */
     const float t = x * TWO_OVER_PI;
-    const int n = (int)(t + (t >= 0.0f ? 0.5f : -0.5f));
+    const int n = (int)(t + rlarm_u2f(0x3f000000u | (rlarm_f2u(t) & 0x80000000u)));
     const float fn = (float)n;
     const float y = (x - fn * PIO2_HI) - fn * PIO2_LO; /* |y| <= pi/4 + rounding */
     const float z = y * y;
@@ -32,24 +35,13 @@ void goal_sincosf(float x, float *s, float *c)
     const float ks = y + y * z * (-1.6666654611e-1f + z * (8.3321608736e-3f + z * -1.9515295891e-4f));
     const float kc = 1.0f - 0.5f * z +
                      z * z * (4.166664568298827e-2f + z * (-1.388731625493765e-3f + z * 2.443315711809948e-5f));
-    switch ((unsigned)n & 3u) {
-    case 0:
-        *s = ks;
-        *c = kc;
-        break;
-    case 1:
-        *s = kc;
-        *c = -ks;
-        break;
-    case 2:
-        *s = -ks;
-        *c = -kc;
-        break;
-    default:
-        *s = -kc;
-        *c = ks;
-        break;
-    }
+    /* quadrant q = n mod 4: (sin, cos) = (ks, kc), (kc, -ks), (-ks, -kc), (-kc, ks):
+     * swapped when q is odd, sin negated when q & 2, cos when (q + 1) & 2 (negation
+     * is the sign bit) */
+    const uint32_t q = (uint32_t)n, swap = 0u - (q & 1u);
+    const uint32_t bs = rlarm_f2u(ks), bc = rlarm_f2u(kc);
+    *s = rlarm_u2f(((bs & ~swap) | (bc & swap)) ^ (q & 2u) << 30);
+    *c = rlarm_u2f(((bc & ~swap) | (bs & swap)) ^ ((q + 1u) & 2u) << 30);
 }
 
 void goal_tip(const goal_geom_t *g, const float th[RLARM_JOINTS], float tip[2])
