@@ -314,8 +314,9 @@ bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps
 # evaluation of float and int16 tables (host, the controller's code) and the flash
 # bytes of the mu tables of each. TS_CYCLES=200 is the paper's length.
 #
-# CASE=goal: the goal preset (build/rlarm-goal, its default 600 cycles) hashed into
-# TSG_SIZES cells; each table evaluated by `rlarm-goal eval` (the goal set) as float,
+# CASE=goal: the goal preset (build/rlarm-goal, TSG_CYCLES cycles) hashed into each
+# TSG_SIZES entry, CELLS or CELLS:Q (Q elements per goal input over the preset's 0.96 m,
+# --goal-q; default the preset's 6); each table evaluated by `rlarm-goal eval` (the goal set) as float,
 # and as the controller's int16 and int8 values (tools/rlarm_export.py --dequantized:
 # the exporter's integers times the scale); tools/tablesize.py makes each row: flash
 # bytes of the mu tables, success over the reachable random (start, D) pairs and over
@@ -323,18 +324,21 @@ bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps
 TS_CYCLES ?= 200
 TS_SIZES  ?= direct 16384 8192 4096 2048 1024 512
 TS_DIR    := runs/tablesize
-TSG_SIZES ?= 16384 65536 262144
+TSG_SIZES ?= 16384 65536 262144 16384:4 65536:4
+TSG_CYCLES ?= 600
 TSG_DIR   := runs/tablesize-goal
 TSG_RETRAIN ?=
 ifeq ($(CASE),goal)
 tablesize: $(BUILD)/rlarm-goal
 	@mkdir -p $(TSG_DIR)
 	@$(PYTHON) tools/tablesize.py --header > $(TSG_DIR)/tablesize.csv.tmp
-	@set -e; for s in $(TSG_SIZES); do \
-	    d=$(TSG_DIR)/size$$s; \
+	@set -e; for c in $(TSG_SIZES); do \
+	    s=$${c%%:*}; q=$$( [ $$s = $$c ] || echo $${c#*:} ); \
+	    d=$(TSG_DIR)/size$$s$${q:+-q$$q}; \
 	    if [ -n "$(TSG_RETRAIN)" ] || [ ! -f $$d/tables.bin ]; then \
-	        nice -n 5 ./$(BUILD)/rlarm-goal train --preset goal --seed $(SEED) --size $$s \
-	            --out $$d --force > $$d.train.log 2>&1 || { cat $$d.train.log; exit 1; }; fi; \
+	        nice -n 5 ./$(BUILD)/rlarm-goal train --preset goal --seed $(SEED) --cycles $(TSG_CYCLES) \
+	            --size $$s $${q:+--goal-q $$q} --out $$d --force > $$d.train.log 2>&1 || \
+	            { cat $$d.train.log; exit 1; }; fi; \
 	    for f in f32 i16 i8; do \
 	        t=$$d/tables.bin; \
 	        if [ $$f != f32 ]; then t=$$d/tables-$$f.bin; \
@@ -344,7 +348,7 @@ tablesize: $(BUILD)/rlarm-goal
 	        ./$(BUILD)/rlarm-goal eval --tables $$t --out $$d/eval-$$f > $$d/eval-$$f.log 2>&1 || \
 	            { cat $$d/eval-$$f.log; exit 1; }; \
 	        $(PYTHON) tools/tablesize.py --eval $$d/eval-$$f/eval.csv --size $$s --format $$f \
-	            >> $(TSG_DIR)/tablesize.csv.tmp; \
+	            --goal-q $${q:-6} >> $(TSG_DIR)/tablesize.csv.tmp; \
 	    done; \
 	done
 	@mv $(TSG_DIR)/tablesize.csv.tmp $(TSG_DIR)/tablesize.csv
@@ -400,9 +404,9 @@ $(CK)/hashed/tables.bin: $(BUILD)/rlarm
 	./$(BUILD)/rlarm train --preset case2 --cycles $(CK_CYCLES) --size 4096 --out $(dir $@) --force >/dev/null
 
 CHECK_EXTRA += check-fw
-check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin | deps-firmware deps-pil
+check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin $(CK)/goal/tables.bin | deps-firmware deps-pil
 	$(PYTHON) tools/fw_check.py --build $(FW) --rlarm ./$(BUILD)/rlarm --qemu $(QEMU_ARM) --qemu-rv $(QEMU_RV) \
-	    --make "$(MAKE)" $(CK)/direct/tables.bin $(CK)/hashed/tables.bin
+	    --make "$(MAKE)" --goal $(CK)/goal/tables.bin $(CK)/direct/tables.bin $(CK)/hashed/tables.bin
 
 # ---- on-line learning in the loop ------------------------------------------------------
 # The learn image of the hashed check tables under qemu, learning on-line over 30

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """fw_check - the firmware tests of `make check` (check-fw).
 
-    fw_check.py --build DIR --rlarm RLARM --qemu QEMU --make MAKE DIRECT.bin HASHED.bin
+    fw_check.py --build DIR --rlarm RLARM --qemu QEMU --make MAKE DIRECT.bin HASHED.bin [--goal GOAL.bin]
 
- 1. export round trip: for both tables files and both formats, the generated
+ 1. export round trip: for both tables files (and --goal's, tables of build/rlarm-goal,
+    the probe built with the goal build's flags: its controller against numpy's
+    CMAC read at the goal inputs goal_inputs gives) and the three formats, the generated
     header compiled into a host probe (tests/fw/export_probe.c) gives back
     every table value: float32 bit for bit, int16 and int8 equal to this tool's
     quantization and within half a step of the float; its arrays' CRC-32 (zlib
@@ -17,16 +19,17 @@
  2. layout mismatch: headers made for another layout must NOT compile
     (tests/fw/layout_probe.c with arm-none-eabi-gcc): K = 8 tables against
     the K = 4 firmware, a size edited in the header, a pinned
-    RLARM_EXPECT_LAYOUT_ID of another layout; the right pin compiles.
- 3. the images build: MPS2 AN386 and STM32F405 (float32, int16), the on-line
+    RLARM_EXPECT_LAYOUT_ID of another layout; the right pin compiles; a goal header
+    against a firmware without goal inputs, and the other way round.
+ 3. the images build: MPS2 AN386 and STM32F405 (float32, int16, int8), the on-line
     learning image, RISC-V (qemu virt).
  4. no hosted symbol, in every image: the core and control objects
     (firmware/core/*.o, ctrl.o, super.o) have no undefined symbol but each other's,
     memcpy/memset and libm's expf, fabsf (the reward's, which no image links),
     and no image defines or references __errno, impure_data, malloc, printf and
     friends.
- 5. processor in the loop: `rlarm pil` with the MPS2 images (both tables, both
-    formats, every start), the STM32F405 images (direct float32, hashed int16:
+ 5. processor in the loop: `rlarm pil` with the MPS2 images (both tables, the
+    three formats, every start; direct int8: the first PIL_SHORT), the STM32F405 images (direct float32, hashed int16:
     the step in its timer interrupt) and the RISC-V image (direct float32) on
     the first PIL_SHORT starts, under qemu (skipped with a message when qemu is
     missing).
@@ -59,8 +62,8 @@ HOSTED = {"malloc", "free", "calloc", "realloc", "printf", "sprintf", "snprintf"
           "_sbrk_r", "_fini", "_init"}
 NM = {"arm": "arm-none-eabi-nm", "rv": "riscv64-unknown-elf-nm"}
 # Images and their objects: directory under a firmware build, architecture.
-IMAGES = (("f32", "arm"), ("i16", "arm"), ("stm32-f32", "arm"), ("stm32-i16", "arm"),
-          ("learn", "arm"), ("rv", "rv"))
+IMAGES = (("f32", "arm"), ("i16", "arm"), ("i8", "arm"), ("stm32-f32", "arm"), ("stm32-i16", "arm"),
+          ("stm32-i8", "arm"), ("learn", "arm"), ("rv", "rv"))
 # The reward (trainer-side: no image links it; the image check proves it) calls libm.
 LIBM_REWARD = {"expf", "fabsf"}
 CORE_OBJS = ("core/agent.o", "core/cmac.o", "core/goal.o", "core/learner.o", "core/prng.o", "core/reward.o",
@@ -83,9 +86,17 @@ def f2u(a):
     return np.asarray(a, np.float32).view(np.uint32)
 
 
+def probe_build(t):
+    """The compile flags and sources of a probe of tables t (goal tables: the goal
+    build's configuration)."""
+    defs = GOAL_DEFS if t.goal_inputs else []
+    return defs + ["tests/fw/export_probe.c", "firmware/ctrl/ctrl.c", "firmware/ctrl/super.c",
+                   "firmware/core/cmac.c", "firmware/core/goal.c"]
+
+
 def round_trip(tables_path, fmt, tmp):
     t = Tables.load(tables_path)
-    d = os.path.join(tmp, "rt_%s_%d" % (fmt, t.size))
+    d = os.path.join(tmp, "rt_%s_%d%s" % (fmt, t.size, "_goal" if t.goal_inputs else ""))
     os.makedirs(d)
     r = run([sys.executable, "tools/rlarm_export.py", tables_path, "-o",
              os.path.join(d, "rlarm_tables_gen.h"), "--format", fmt, "--functions", "mu,v"])
@@ -93,9 +104,7 @@ def round_trip(tables_path, fmt, tmp):
     exes = {}
     for build, defs in (("run-time", []), ("fixed", ["-DRLARM_CTRL_FIXED=1"])):
         exes[build] = os.path.join(d, "probe_" + build)
-        r = run(["gcc"] + STRICT + defs + ["-O2", "-I" + d, "tests/fw/export_probe.c",
-                                           "firmware/ctrl/ctrl.c", "firmware/ctrl/super.c", "firmware/core/cmac.c", "-o",
-                                           exes[build], "-lm"])
+        r = run(["gcc"] + STRICT + defs + ["-O2", "-I" + d] + probe_build(t) + ["-o", exes[build], "-lm"])
         check(r.returncode == 0, "probe (%s layout) compiles with the %s header%s" % (
             build, fmt, "" if r.returncode == 0 else "\n" + r.stderr[-2000:]))
         if r.returncode:
@@ -107,7 +116,10 @@ def round_trip(tables_path, fmt, tmp):
     X = np.array([[rng.uniform(lo[i], hi[i]) if rng.random() > 0.5 else
                    rng.uniform(-13, 13) if i % 2 else rng.uniform(lo[i], hi[i])
                    for i in range(4)] for _ in range(3000)], np.float32)
-    text = "\n".join(" ".join("%08x" % v for v in f2u(x)) for x in X) + "\n"
+    # goal tables: a destination per state, anywhere in the accepted box
+    D = np.array([[rng.uniform(-1.0, 1.0) for _ in range(2)] for _ in X], np.float32)
+    text = "\n".join(" ".join("%08x" % v for v in f2u(np.concatenate([x, dd]) if t.goal_inputs else x))
+                     for x, dd in zip(X, D)) + "\n"
     r = run([exes["run-time"]], input=text)
     check(r.returncode == 0, "probe runs")
     rf = run([exes["fixed"]], input=text)
@@ -125,8 +137,9 @@ def round_trip(tables_path, fmt, tmp):
     check(int(head[1]) == t.size and int(head[2]) == t.hashed and
           int(head[4], 16) == rlarm_export.layout_id(t) and int(head[5], 16) == t.crc,
           "%s %s: header layout, layout id and source CRC-32 as the file" % (tables_path, fmt))
-    # the arrays' CRC-32 from the file's weights, with zlib; ctrl_init (C) accepted it
-    crc = 0
+    # the arrays' CRC-32 from the file's weights (goal tables: after the geometry), with
+    # zlib; ctrl_init (C) accepted it
+    crc = zlib.crc32(rlarm_export.goal_bytes(t))
     for f in (0, 1, 2):
         col = t.w[:, f]
         if fmt == "f32":
@@ -143,9 +156,7 @@ def round_trip(tables_path, fmt, tmp):
     bad = corrupt_header(os.path.join(d, "rlarm_tables_gen.h"), os.path.join(d, "bad"))
     for build, defs in (("run-time", []), ("fixed", ["-DRLARM_CTRL_FIXED=1"])):
         exe = exes[build] + "_bad"
-        r = run(["gcc"] + STRICT + defs + ["-O2", "-I" + bad, "tests/fw/export_probe.c",
-                                           "firmware/ctrl/ctrl.c", "firmware/ctrl/super.c", "firmware/core/cmac.c", "-o", exe,
-                                           "-lm"])
+        r = run(["gcc"] + STRICT + defs + ["-O2", "-I" + bad] + probe_build(t) + ["-o", exe, "-lm"])
         rb = run([exe], input="") if r.returncode == 0 else r
         check(r.returncode == 0 and rb.returncode == 1 and "init failed %d" % CTRL_E_CRC in rb.stdout,
               "%s %s: a header with one mu2 value edited is refused (CTRL_E_CRC, %s build)"
@@ -160,7 +171,7 @@ def round_trip(tables_path, fmt, tmp):
             scale = np.uint32(int(p[2], 16)).view(np.float32)
             tabs[int(p[1])] = (scale, np.array([int(v) for v in p[3:]], np.int64))
         elif p[0] == "tau":
-            taus.append((int(p[1], 16), int(p[2], 16), int(p[3], 16)))
+            taus.append(tuple(int(v, 16) for v in p[1:]))
     check(sorted(tabs) == [0, 1, 2], "%s %s: V, mu1, mu2 exported" % (tables_path, fmt))
     for f, (scale, vals) in sorted(tabs.items()):
         col = t.w[:, f]
@@ -175,15 +186,20 @@ def round_trip(tables_path, fmt, tmp):
                   % (tables_path, fmt, f, float(err.max()), 0.5 * sd))
     # the controller against numpy's CMAC
     check(len(taus) == len(X), "probe stepped every state")
+    if t.goal_inputs:
+        # the CMAC input: the readings and the goal inputs goal_inputs gave the probe
+        # (check-ctrl-goal proves ctrl_step's are those)
+        G = np.array([tau[3:5] for tau in taus], np.uint32).view(np.float32)
+        X = np.concatenate([X, G], axis=1)
     out = t.read(X)
     if fmt != "f32":
         # the integers' exact sum (below 2^24: exact in float32) times the scale
         tiles = t.tiles(X)
         for f in (1, 2):
             out[:, f] = tabs[f][1][tiles].sum(axis=-1).astype(np.float32) * tabs[f][0]
-    good = np.all((X >= lo) & (X <= hi), axis=1)
+    good = np.all((X[:, :4] >= lo) & (X[:, :4] <= hi), axis=1)
     bad = 0
-    for n, (a, b, fl) in enumerate(taus):
+    for n, (a, b, fl) in enumerate(tau[:3] for tau in taus):
         tau = np.array([a, b], np.uint32).view(np.float32)
         if not good[n]:
             bad += fl == 0 or np.any(tau != 0)
@@ -197,6 +213,7 @@ def round_trip(tables_path, fmt, tmp):
 CTRL_E_CRC = -6
 CTRL_E_BUILD = -7
 QMAX = {"i16": rlarm_export.I16_MAX, "i8": rlarm_export.I8_MAX}
+GOAL_DEFS = ["-DRLARM_GOAL_INPUTS=2", "-DRLARM_CMAC_CAPACITY=262144u"]  # build/rlarm-goal's
 
 
 def corrupt_header(path, out_dir):
@@ -277,6 +294,22 @@ def layout_mismatch(direct_path, tmp):
     open(os.path.join(de, "rlarm_tables_gen.h"), "w").write(h)
     failed, err = compile_fails(de, [], tmp)
     check(failed and "tables_size_consistent" in err, "a header with an edited size does not compile")
+    failed, err = compile_fails(dr, GOAL_DEFS, tmp)
+    check(failed and "tables_goal_inputs_match_config" in err,
+          "a header without goal inputs does not compile in a goal firmware")
+
+
+def goal_mismatch(goal_path, tmp):
+    """A goal header compiles in the goal firmware only."""
+    d = os.path.join(tmp, "goalhdr")
+    os.makedirs(d)
+    run([sys.executable, "tools/rlarm_export.py", goal_path, "-o", os.path.join(d, "rlarm_tables_gen.h"),
+         "--format", "i8", "--functions", "mu"])
+    failed, err = compile_fails(d, GOAL_DEFS, tmp)
+    check(not failed, "a goal header compiles in a goal firmware%s" % (err[-500:] if failed else ""))
+    failed, err = compile_fails(d, [], tmp)
+    check(failed and "tables_goal_inputs_match_config" in err,
+          "a goal header does not compile in a firmware without goal inputs")
 
 
 def hosted_symbols(fw_dir):
@@ -307,14 +340,17 @@ def main():
     ap.add_argument("--qemu", default="qemu-system-arm")
     ap.add_argument("--qemu-rv", default="qemu-system-riscv32")
     ap.add_argument("--make", default="make")
+    ap.add_argument("--goal", help="tables of build/rlarm-goal: their export round trip too")
     ap.add_argument("tables", nargs=2, help="direct and hashed tables files")
     a = ap.parse_args()
     direct, hashed = a.tables
     with tempfile.TemporaryDirectory() as tmp:
-        for path in (direct, hashed):
+        for path in (direct, hashed) + ((a.goal,) if a.goal else ()):
             for fmt in ("f32", "i16", "i8"):
                 round_trip(path, fmt, tmp)
         layout_mismatch(direct, tmp)
+        if a.goal:
+            goal_mismatch(a.goal, tmp)
     mk = a.make.split()
     fw = {}
     for name, path in (("direct", direct), ("hashed", hashed)):
@@ -339,10 +375,12 @@ def main():
         with tempfile.TemporaryDirectory() as tmp:
             boot_refuses(direct, tmp, mk, a.qemu)
         runs = []
-        for name, path in (("direct", direct), ("hashed", hashed)):
-            for fmt in ("f32", "i16"):
-                runs.append(("MPS2 AN386", name, path, fmt, "mps2-an386", a.qemu, fmt, []))
         short = ["--starts", str(PIL_SHORT)]
+        for name, path in (("direct", direct), ("hashed", hashed)):
+            for fmt in ("f32", "i16", "i8"):
+                # int8 direct: the first starts (its step is hashed int8's but for the tiles)
+                runs.append(("MPS2 AN386", name, path, fmt, "mps2-an386", a.qemu, fmt,
+                             short if (name, fmt) == ("direct", "i8") else []))
         runs.append(("STM32F405", "direct", direct, "f32", "netduinoplus2", a.qemu, "stm32-f32", short))
         runs.append(("STM32F405", "hashed", hashed, "i16", "netduinoplus2", a.qemu, "stm32-i16", short))
         runs.append(("RISC-V virt", "direct", direct, "f32", "virt", a.qemu_rv, "rv", short))

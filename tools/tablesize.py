@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """tablesize - one row of the goal preset's table-size study (make tablesize CASE=goal).
 
-    tablesize.py --eval DIR/eval.csv --size CELLS --format f32|i16|i8
+    tablesize.py --eval DIR/eval.csv --size CELLS --format f32|i16|i8 [--goal-q Q]
     tablesize.py --header        the CSV header line
 
 Reads the greedy evaluation `build/rlarm-goal eval` wrote for one table (float, or
 dequantized by tools/rlarm_export.py --dequantized) and prints one CSV row:
-    size_cells, flash_bytes (the J mu tables: cells x J x 4, 2 or 1 bytes),
-    format, the goal set's random (start, D) pairs: reachable, successes among them,
+    size_cells, goal_q (elements per goal input, as trained), flash_bytes (the J mu
+    tables: cells x J x 4, 2 or 1 bytes), format, the goal set's random (start, D) pairs: reachable, successes among them,
     success % of reachable; the destination grid's pairs: the same three.
 """
 
@@ -20,7 +20,7 @@ from rlarm_io import FormatError, read_eval  # noqa: E402
 
 BYTES = {"f32": 4, "i16": 2, "i8": 1}
 JOINTS = 2
-HEADER = ("size_cells,flash_bytes,format,pairs_reachable,pairs_success,pairs_success_pct,"
+HEADER = ("size_cells,goal_q,flash_bytes,format,pairs_reachable,pairs_success,pairs_success_pct,"
           "grid_reachable,grid_success,grid_success_pct")
 
 
@@ -39,6 +39,7 @@ def main(argv=None):
     ap.add_argument("--eval", help="eval.csv of build/rlarm-goal eval")
     ap.add_argument("--size", type=int, help="cells per table")
     ap.add_argument("--format", choices=sorted(BYTES))
+    ap.add_argument("--goal-q", type=int, default=6, help="elements per goal input (the row's label)")
     ap.add_argument("--header", action="store_true", help="print the header line alone")
     a = ap.parse_args(argv)
     if a.header:
@@ -57,8 +58,8 @@ def main(argv=None):
     if pn == 0:
         raise SystemExit("tablesize: %s has no reachable goal pairs (pairNNNN): not a goal "
                          "evaluation" % a.eval)
-    print("%d,%d,%s,%d,%d,%.2f,%d,%d,%.2f" % (
-        a.size, a.size * JOINTS * BYTES[a.format], a.format, pn, ps, 100.0 * ps / pn, gn, gs,
+    print("%d,%d,%d,%s,%d,%d,%.2f,%d,%d,%.2f" % (
+        a.size, a.goal_q, a.size * JOINTS * BYTES[a.format], a.format, pn, ps, 100.0 * ps / pn, gn, gs,
         100.0 * gs / gn if gn else 0.0))
 
 

@@ -1,6 +1,7 @@
 /* export_probe.c - host probe of a generated tables header (tools/fw_check.py):
  * prints the descriptor and every table value, then, for each state read from
- * stdin (four hex float words per line), the controller's torques and flags.
+ * stdin (four hex float words per line; goal builds: and the destination's two),
+ * the controller's torques and flags (goal builds: and goal_inputs' two).
  * Built with -DRLARM_CTRL_FIXED=1 (ctrl.c then takes the header's layout as
  * constants, as on the MCU) it first prints ctrl_init's status for copies of the
  * descriptor with one field of the layout or the format changed: each must be
@@ -78,7 +79,25 @@ int main(void)
         return 1;
     }
     c.super_on = 0u; /* independent readings, not a trajectory: the per-reading checks */
-    unsigned u[4];
+    unsigned u[6];
+#if RLARM_GOAL_INPUTS > 0
+    /* goal builds: the destination follows the four readings; the line also gives the
+     * goal inputs goal_inputs makes of them (the trainer's), for numpy's CMAC read */
+    while (scanf("%x %x %x %x %x %x", &u[0], &u[1], &u[2], &u[3], &u[4], &u[5]) == 6) {
+        float x[RLARM_INPUTS], d[2], tau[2];
+        for (int i = 0; i < 4; i++)
+            memcpy(&x[i], &u[i], sizeof x[i]);
+        memcpy(&d[0], &u[4], sizeof d[0]);
+        memcpy(&d[1], &u[5], sizeof d[1]);
+        if (ctrl_set_dest(&c, d) != CTRL_OK) {
+            printf("dest refused\n");
+            continue;
+        }
+        const unsigned fl = (unsigned)ctrl_step(&c, x, tau);
+        goal_inputs(&t->goal, d, x);
+        printf("tau %08x %08x %x %08x %08x\n", bits(tau[0]), bits(tau[1]), fl, bits(x[4]), bits(x[5]));
+    }
+#else
     while (scanf("%x %x %x %x", &u[0], &u[1], &u[2], &u[3]) == 4) {
         float x[4], tau[2];
         for (int i = 0; i < 4; i++)
@@ -86,5 +105,6 @@ int main(void)
         const unsigned fl = (unsigned)ctrl_step(&c, x, tau);
         printf("tau %08x %08x %x\n", bits(tau[0]), bits(tau[1]), fl);
     }
+#endif
     return 0;
 }
