@@ -311,7 +311,7 @@ bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps
 
 # ---- table-size study -------------------------------------------------------------
 # Case 2 trained into 20736 (direct), 16384, 8192 and 4096 cells; the greedy
-# evaluation of float and int16 tables (host, the controller's code) and the flash
+# evaluation of float, int16 and int8 tables (host, the controller's code) and the flash
 # bytes of the mu tables of each. TS_CYCLES=200 is the paper's length.
 #
 # CASE=goal: the goal preset (build/rlarm-goal, TSG_CYCLES cycles) hashed into each
@@ -320,12 +320,13 @@ bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps
 # and as the controller's int16 and int8 values (tools/rlarm_export.py --dequantized:
 # the exporter's integers times the scale); tools/tablesize.py makes each row: flash
 # bytes of the mu tables, success over the reachable random (start, D) pairs and over
-# the destination grid's. The trained tables are kept (TSG_RETRAIN=1 trains anew).
+# the destination grid's. Trained tables of TSG_CYCLES cycles are kept (TSG_RETRAIN=1
+# trains anew).
 TS_CYCLES ?= 200
 TS_SIZES  ?= direct 16384 8192 4096 2048 1024 512
 TS_DIR    := runs/tablesize
 TSG_SIZES ?= 16384 65536 262144 16384:4 65536:4
-TSG_CYCLES ?= 600
+TSG_CYCLES ?= 1000
 TSG_DIR   := runs/tablesize-goal
 TSG_RETRAIN ?=
 ifeq ($(CASE),goal)
@@ -335,7 +336,8 @@ tablesize: $(BUILD)/rlarm-goal
 	@set -e; for c in $(TSG_SIZES); do \
 	    s=$${c%%:*}; q=$$( [ $$s = $$c ] || echo $${c#*:} ); \
 	    d=$(TSG_DIR)/size$$s$${q:+-q$$q}; \
-	    if [ -n "$(TSG_RETRAIN)" ] || [ ! -f $$d/tables.bin ]; then \
+	    if [ -n "$(TSG_RETRAIN)" ] || [ ! -f $$d/tables.bin ] || \
+	       ! $(PYTHON) tools/rlarm_tables.py $$d/tables.bin | grep -q ", $(TSG_CYCLES) cycles$$"; then \
 	        nice -n 5 ./$(BUILD)/rlarm-goal train --preset goal --seed $(SEED) --cycles $(TSG_CYCLES) \
 	            --size $$s $${q:+--goal-q $$q} --out $$d --force > $$d.train.log 2>&1 || \
 	            { cat $$d.train.log; exit 1; }; fi; \
@@ -362,7 +364,7 @@ tablesize: $(BUILD)/rlarm
 	    opt=$$( [ $$s = direct ] || echo "--size $$s" ); \
 	    ./$(BUILD)/rlarm train --preset case2 --seed $(SEED) --cycles $(TS_CYCLES) $$opt \
 	        --out $$d --force > $$d.train.log 2>&1 || { cat $$d.train.log; exit 1; }; \
-	    for f in f32 i16; do \
+	    for f in f32 i16 i8; do \
 	        ./$(BUILD)/rlarm pil --tables $$d/tables.bin --format $$f --csv >> $(TS_DIR)/tablesize.csv.tmp; \
 	    done; \
 	done
