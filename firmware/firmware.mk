@@ -337,7 +337,7 @@ tablesize: $(BUILD)/rlarm-goal
 	    s=$${c%%:*}; q=$$( [ $$s = $$c ] || echo $${c#*:} ); \
 	    d=$(TSG_DIR)/size$$s$${q:+-q$$q}; \
 	    if [ -n "$(TSG_RETRAIN)" ] || [ ! -f $$d/tables.bin ] || \
-	       ! $(PYTHON) tools/rlarm_tables.py $$d/tables.bin | grep -q ", $(TSG_CYCLES) cycles$$"; then \
+	       ! $(PYTHON) tools/rlarm_tables.py $$d/tables.bin | grep ", $(TSG_CYCLES) cycles$$" > /dev/null; then \
 	        nice -n 5 ./$(BUILD)/rlarm-goal train --preset goal --seed $(SEED) --cycles $(TSG_CYCLES) \
 	            --size $$s $${q:+--goal-q $$q} --out $$d --force > $$d.train.log 2>&1 || \
 	            { cat $$d.train.log; exit 1; }; fi; \
