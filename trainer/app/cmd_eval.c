@@ -157,7 +157,7 @@ static int run_traced(const char *out, const scenario_t *scn, const eval_start_t
 static void jump_text(FILE *f, const eval_start_t *st, const eval_result_t *res, int n, int jump,
                       double dt)
 {
-    int reached = 0, reach_n = 0;
+    int reached = 0, reach_n = 0, before = 0;
     double after = 0.0;
     for (int i = 0; i < n; i++) {
         if (st[i].label != CS_REACHABLE)
@@ -166,12 +166,14 @@ static void jump_text(FILE *f, const eval_start_t *st, const eval_result_t *res,
         if (res[i].outcome == RL_EV_SUCCESS) {
             reached++;
             after += res[i].steps - jump;
+        } else if (res[i].outcome != RL_EV_NONE && res[i].steps <= jump) {
+            before++; /* a collision while the first D held */
         }
     }
     fprintf(f, "after the jump at step %d: %d of %d reachable pairs reach the final D, "
-               "mean %.1f steps (%.2f s) after the jump\n",
+               "mean %.1f steps (%.2f s) after the jump; %d collided before the jump\n",
             jump, reached, reach_n, reached ? after / reached : 0.0,
-            reached ? after / reached * dt : 0.0);
+            reached ? after / reached * dt : 0.0, before);
 }
 
 /* Everything after the options and the lock: load, evaluate, write DIR's files
@@ -181,6 +183,8 @@ static int eval_run_all(const eval_opts_t *o)
     const char *out = o->out, *trace = o->trace;
     if (o->dest_given && o->jump)
         return cli_error(CMD, "--jump: not with --dest (the jumps are the goal set's)");
+    if (RLARM_GOAL_INPUTS > 0 && !o->dest_given && o->n_random)
+        return cli_error(CMD, "--random: the goal set is fixed (allowed: with --dest only)");
     if (evalset_open_task(&set, CMD, o->tables, o->scenario, (int)o->n_random,
                           (unsigned long)o->seed, o->dest_given ? o->dest : NULL,
                           (int)o->jump) != 0)
