@@ -314,9 +314,9 @@ bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps
 # evaluation of float, int16 and int8 tables (host, the controller's code) and the flash
 # bytes of the mu tables of each. TS_CYCLES=200 is the paper's length.
 #
-# CASE=goal: the goal preset (build/rlarm-goal, TSG_CYCLES cycles) hashed into each
-# TSG_SIZES entry, CELLS or CELLS:Q (Q elements per goal input over the preset's 0.96 m,
-# --goal-q; default the preset's 6); each table evaluated by `rlarm-goal eval` (the goal set) as float,
+# CASE=goal: the goal preset (build/rlarm-goal, TSG_CYCLES cycles) in each TSG_SIZES
+# entry CELLS:Q, hashed into CELLS cells with Q elements per goal input over the
+# preset's 0.96 m (--goal-q); each table evaluated by `rlarm-goal eval` (the goal set) as float,
 # and as the controller's int16 and int8 values (tools/rlarm_export.py --dequantized:
 # the exporter's integers times the scale); tools/tablesize.py makes each row: flash
 # bytes of the mu tables, success over the reachable random (start, D) pairs and over
@@ -325,7 +325,7 @@ bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps
 TS_CYCLES ?= 200
 TS_SIZES  ?= direct 16384 8192 4096 2048 1024 512
 TS_DIR    := runs/tablesize
-TSG_SIZES ?= 16384 65536 262144 16384:4 65536:4
+TSG_SIZES ?= 16384:6 65536:6 262144:6 16384:4 65536:4 16384:3 65536:3
 TSG_CYCLES ?= 1000
 TSG_DIR   := runs/tablesize-goal
 TSG_RETRAIN ?=
@@ -334,12 +334,13 @@ tablesize: $(BUILD)/rlarm-goal
 	@mkdir -p $(TSG_DIR)
 	@$(PYTHON) tools/tablesize.py --header > $(TSG_DIR)/tablesize.csv.tmp
 	@set -e; for c in $(TSG_SIZES); do \
-	    s=$${c%%:*}; q=$$( [ $$s = $$c ] || echo $${c#*:} ); \
-	    d=$(TSG_DIR)/size$$s$${q:+-q$$q}; \
+	    s=$${c%%:*}; q=$${c#*:}; \
+	    case $$c in *:*) ;; *) echo "tablesize: TSG_SIZES entry '$$c' is not CELLS:Q" >&2; exit 2;; esac; \
+	    d=$(TSG_DIR)/size$$s-q$$q; \
 	    if [ -n "$(TSG_RETRAIN)" ] || [ ! -f $$d/tables.bin ] || \
 	       ! $(PYTHON) tools/rlarm_tables.py $$d/tables.bin | grep ", $(TSG_CYCLES) cycles$$" > /dev/null; then \
 	        nice -n 5 ./$(BUILD)/rlarm-goal train --preset goal --seed $(SEED) --cycles $(TSG_CYCLES) \
-	            --size $$s $${q:+--goal-q $$q} --out $$d --force > $$d.train.log 2>&1 || \
+	            --size $$s --goal-q $$q --out $$d --force > $$d.train.log 2>&1 || \
 	            { cat $$d.train.log; exit 1; }; fi; \
 	    for f in f32 i16 i8; do \
 	        t=$$d/tables.bin; \
@@ -350,7 +351,7 @@ tablesize: $(BUILD)/rlarm-goal
 	        ./$(BUILD)/rlarm-goal eval --tables $$t --out $$d/eval-$$f > $$d/eval-$$f.log 2>&1 || \
 	            { cat $$d/eval-$$f.log; exit 1; }; \
 	        $(PYTHON) tools/tablesize.py --eval $$d/eval-$$f/eval.csv --size $$s --format $$f \
-	            --goal-q $${q:-6} >> $(TSG_DIR)/tablesize.csv.tmp; \
+	            --goal-q $$q >> $(TSG_DIR)/tablesize.csv.tmp; \
 	    done; \
 	done
 	@mv $(TSG_DIR)/tablesize.csv.tmp $(TSG_DIR)/tablesize.csv

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """tablesize - one row of the goal preset's table-size study (make tablesize CASE=goal).
 
-    tablesize.py --eval DIR/eval.csv --size CELLS --format f32|i16|i8 [--goal-q Q]
+    tablesize.py --eval DIR/eval.csv --size CELLS --goal-q Q --format f32|i16|i8
     tablesize.py --header        the CSV header line
 
 Reads the greedy evaluation `build/rlarm-goal eval` wrote for one table (float, or
@@ -39,14 +39,14 @@ def main(argv=None):
     ap.add_argument("--eval", help="eval.csv of build/rlarm-goal eval")
     ap.add_argument("--size", type=int, help="cells per table")
     ap.add_argument("--format", choices=sorted(BYTES))
-    ap.add_argument("--goal-q", type=int, default=6, help="elements per goal input (the row's label)")
+    ap.add_argument("--goal-q", type=int, help="elements per goal input, as trained (the row's label)")
     ap.add_argument("--header", action="store_true", help="print the header line alone")
     a = ap.parse_args(argv)
     if a.header:
         print(HEADER)
         return
-    if a.eval is None or a.size is None or a.format is None:
-        ap.error("--eval, --size and --format are needed (or --header)")
+    if a.eval is None or a.size is None or a.format is None or a.goal_q is None:
+        ap.error("--eval, --size, --format and --goal-q are needed (or --header)")
     try:
         d = read_eval(a.eval)
     except (OSError, FormatError) as e:
