@@ -378,7 +378,7 @@ def main():
         short = ["--starts", str(PIL_SHORT)]
         for name, path in (("direct", direct), ("hashed", hashed)):
             for fmt in ("f32", "i16", "i8"):
-                # int8 direct: the first starts (its step is hashed int8's but for the tiles)
+                # int8 direct on the first PIL_SHORT starts only, to keep make check short
                 runs.append(("MPS2 AN386", name, path, fmt, "mps2-an386", a.qemu, fmt,
                              short if (name, fmt) == ("direct", "i8") else []))
         runs.append(("STM32F405", "direct", direct, "f32", "netduinoplus2", a.qemu, "stm32-f32", short))
