@@ -42,7 +42,9 @@ FW_CFLAGS    = $(CORE_WARN) $(FPFLAGS) $(FW_OPT) -g -ffreestanding -fno-common \
 # (on the include path) as compile-time constants; the host, and the probes that
 # link ctrl.c without tables, keep the run-time path.
 FW_FIXED     := -DRLARM_CTRL_FIXED=1
-FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/learner.c firmware/core/prng.c \
+# The goal images' configuration (build/rlarm-goal's: two goal inputs, 2^18 capacity).
+FWG_DEFS     := -DRLARM_GOAL_INPUTS=2 -DRLARM_CMAC_CAPACITY=262144u
+FW_CORE_SRC  := firmware/core/agent.c firmware/core/cmac.c firmware/core/goal.c firmware/core/learner.c firmware/core/prng.c \
                 firmware/core/reward.c firmware/ctrl/ctrl.c firmware/ctrl/super.c
 FW_APP_SRC   := firmware/pil/pil.c firmware/pil/bench.c
 CM_PORT      := firmware/port/cortex-m
@@ -69,9 +71,10 @@ EXPORT_FUNCS  ?= mu
 EXPORT        := $(PYTHON) tools/rlarm_export.py
 
 # Firmware variants: NAME -> export options and extra compile flags.
-FW_VARIANTS     := f32 i16
+FW_VARIANTS     := f32 i16 i8
 FW_EXPORT_f32   := --format f32 --functions $(EXPORT_FUNCS)
 FW_EXPORT_i16   := --format i16 --functions $(EXPORT_FUNCS)
+FW_EXPORT_i8    := --format i8 --functions $(EXPORT_FUNCS)
 FW_EXPORT_learn := --format f32 --functions all
 FW_DEFS_learn   := -DRLARM_CTRL_LEARN=1
 
@@ -229,7 +232,7 @@ pil: $(BUILD)/rlarm $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf
 # are checked against their budgets.
 BENCH_STEPS ?= 200
 BENCH_HASHED_TABLES ?= $(CK)/hashed/tables.bin
-BENCH_VARIANTS := f32 i16 hf32 hi16
+BENCH_VARIANTS := f32 i16 i8 hf32 hi16 hi8
 # m4-super: the Cortex-M4F -O2 step with the sensor supervisor (on by default in
 # the PIL images and in a user's build); the other images count the greedy step
 # alone (-DRLARM_CTRL_SUPER=0), which the targets are for, so that the
@@ -237,7 +240,8 @@ BENCH_VARIANTS := f32 i16 hf32 hi16
 BENCH_CPUS     := m4 m4-super m4-Os m7 m0
 FW_EXPORT_hf32 := $(FW_EXPORT_f32)
 FW_EXPORT_hi16 := $(FW_EXPORT_i16)
-$(foreach v,hf32 hi16,$(eval $(call fw_export_rule,$(FW)/$(v),$(BENCH_HASHED_TABLES),$(FW_EXPORT_$(v)))))
+FW_EXPORT_hi8  := $(FW_EXPORT_i8)
+$(foreach v,hf32 hi16 hi8,$(eval $(call fw_export_rule,$(FW)/$(v),$(BENCH_HASHED_TABLES),$(FW_EXPORT_$(v)))))
 BENCH_ARCH_m4    := $(ARM_ARCH)
 BENCH_ARCH_m4-super := $(ARM_ARCH)
 BENCH_ARCH_m4-Os := $(ARM_ARCH) -Os
@@ -252,6 +256,8 @@ BENCH_NAME_f32   := f32 direct
 BENCH_NAME_i16   := i16 direct
 BENCH_NAME_hf32  := f32 hashed 4096
 BENCH_NAME_hi16  := i16 hashed 4096
+BENCH_NAME_i8    := i8 direct
+BENCH_NAME_hi8   := i8 hashed 4096
 # The issue's targets and aims, Cortex-M4F at -O2 (instructions per step).
 BENCH_GOAL_m4_f32  := --target 150 --aim 125
 BENCH_GOAL_m4_i16  := --target 135 --aim 115
@@ -273,7 +279,16 @@ endef
 $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(eval $(call bench_rule,$(c),$(v)))))
 # and the three-link ones (bench-fw-3link)
 $(foreach v,$(FW3_VARIANTS),$(eval $(call bench_rule,m4,$(v))))
-BENCH_ELFS := $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(FW)/bench/$(c)/$(v)/bench.elf))
+# and the goal ones: Cortex-M4F -O2, the goal tables of make check (2^16 cells, hashed;
+# the count does not depend on the weights), the same step with the goal inputs
+BENCHG_VARIANTS := hg-f32 hg-i16 hg-i8
+BENCH_GOAL_TABLES ?= $(CK)/goal/tables.bin
+$(foreach f,f32 i16 i8,$(eval FW_EXPORT_hg-$(f) := --format $(f) --functions mu)$(eval BENCH_DEFS_hg-$(f) := $(FWG_DEFS)))
+$(foreach v,$(BENCHG_VARIANTS),$(eval $(call fw_export_rule,$(FW)/$(v),$(BENCH_GOAL_TABLES),$(FW_EXPORT_$(v)))))
+$(foreach v,$(BENCHG_VARIANTS),$(eval $(call bench_rule,m4,$(v))))
+$(foreach v,$(BENCHG_VARIANTS),$(eval $(call fw_image_rule,$(FW)/$(v),$(FW)/$(v),mps2,$(FWG_DEFS))))
+BENCH_ELFS := $(foreach c,$(BENCH_CPUS),$(foreach v,$(BENCH_VARIANTS),$(FW)/bench/$(c)/$(v)/bench.elf)) \
+              $(foreach v,$(BENCHG_VARIANTS),$(FW)/bench/m4/$(v)/bench.elf $(FW)/$(v)/rlarm_fw.elf)
 
 BENCH_EXTRA += bench-fw
 bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps-pil
@@ -287,14 +302,61 @@ bench-fw: $(FW_ELFS) $(FW_STM32_ELFS) $(FW)/rv/rlarm_fw.elf $(BENCH_ELFS) | deps
 	        || st=1;)) exit $$st
 	$(PYTHON) tools/fw_report.py counter $(FW)/rv/rlarm_fw.elf --qemu $(QEMU_RV) --machine virt \
 	    --steps $(BENCH_STEPS) --label "RISC-V virt f32 direct"
+	@st=0; for v in $(BENCHG_VARIANTS); do \
+	    $(PYTHON) tools/fw_report.py bench $(FW)/bench/m4/$$v/bench.elf --qemu $(QEMU_ARM) \
+	        --machine mps2-an386 --steps $(BENCH_STEPS) --label "m4 goal $${v#hg-} hashed 65536" \
+	        --f405 $(FW)/$$v/rlarm_tables_gen.h || st=1; \
+	    $(PYTHON) tools/fw_report.py size $(FW)/$$v || st=1; \
+	done; exit $$st
 
 # ---- table-size study -------------------------------------------------------------
 # Case 2 trained into 20736 (direct), 16384, 8192 and 4096 cells; the greedy
-# evaluation of float and int16 tables (host, the controller's code) and the flash
+# evaluation of float, int16 and int8 tables (host, the controller's code) and the flash
 # bytes of the mu tables of each. TS_CYCLES=200 is the paper's length.
+#
+# CASE=goal: the goal preset (build/rlarm-goal, TSG_CYCLES cycles) in each TSG_SIZES
+# entry CELLS:Q, hashed into CELLS cells with Q elements per goal input over the
+# preset's 0.96 m (--goal-q); each table evaluated by `rlarm-goal eval` (the goal set) as float,
+# and as the controller's int16 and int8 values (tools/rlarm_export.py --dequantized:
+# the exporter's integers times the scale); tools/tablesize.py makes each row: flash
+# bytes of the mu tables, success over the reachable random (start, D) pairs and over
+# the destination grid's. Trained tables of TSG_CYCLES cycles are kept (TSG_RETRAIN=1
+# trains anew).
 TS_CYCLES ?= 200
 TS_SIZES  ?= direct 16384 8192 4096 2048 1024 512
 TS_DIR    := runs/tablesize
+TSG_SIZES ?= 16384:6 65536:6 262144:6 16384:4 65536:4 16384:3 65536:3
+TSG_CYCLES ?= 1000
+TSG_DIR   := runs/tablesize-goal
+TSG_RETRAIN ?=
+ifeq ($(CASE),goal)
+tablesize: $(BUILD)/rlarm-goal
+	@mkdir -p $(TSG_DIR)
+	@$(PYTHON) tools/tablesize.py --header > $(TSG_DIR)/tablesize.csv.tmp
+	@set -e; for c in $(TSG_SIZES); do \
+	    s=$${c%%:*}; q=$${c#*:}; \
+	    case $$c in *:*) ;; *) echo "tablesize: TSG_SIZES entry '$$c' is not CELLS:Q" >&2; exit 2;; esac; \
+	    d=$(TSG_DIR)/size$$s-q$$q; \
+	    if [ -n "$(TSG_RETRAIN)" ] || [ ! -f $$d/tables.bin ] || \
+	       ! $(PYTHON) tools/rlarm_tables.py $$d/tables.bin | grep ", $(TSG_CYCLES) cycles$$" > /dev/null; then \
+	        nice -n 5 ./$(BUILD)/rlarm-goal train --preset goal --seed $(SEED) --cycles $(TSG_CYCLES) \
+	            --size $$s --goal-q $$q --out $$d --force > $$d.train.log 2>&1 || \
+	            { cat $$d.train.log; exit 1; }; fi; \
+	    for f in f32 i16 i8; do \
+	        t=$$d/tables.bin; \
+	        if [ $$f != f32 ]; then t=$$d/tables-$$f.bin; \
+	            $(EXPORT) $$d/tables.bin -o $$d/rlarm_tables_$$f.h --format $$f --functions mu \
+	                --dequantized $$t > /dev/null; fi; \
+	        mkdir -p $$d/eval-$$f; \
+	        ./$(BUILD)/rlarm-goal eval --tables $$t --out $$d/eval-$$f > $$d/eval-$$f.log 2>&1 || \
+	            { cat $$d/eval-$$f.log; exit 1; }; \
+	        $(PYTHON) tools/tablesize.py --eval $$d/eval-$$f/eval.csv --size $$s --format $$f \
+	            --goal-q $$q >> $(TSG_DIR)/tablesize.csv.tmp; \
+	    done; \
+	done
+	@mv $(TSG_DIR)/tablesize.csv.tmp $(TSG_DIR)/tablesize.csv
+	@column -s, -t $(TSG_DIR)/tablesize.csv
+else
 tablesize: $(BUILD)/rlarm
 	@mkdir -p $(TS_DIR)
 	@echo "size_cells,flash_bytes,format,successes,collisions,timeouts,starts" > $(TS_DIR)/tablesize.csv.tmp
@@ -303,12 +365,13 @@ tablesize: $(BUILD)/rlarm
 	    opt=$$( [ $$s = direct ] || echo "--size $$s" ); \
 	    ./$(BUILD)/rlarm train --preset case2 --seed $(SEED) --cycles $(TS_CYCLES) $$opt \
 	        --out $$d --force > $$d.train.log 2>&1 || { cat $$d.train.log; exit 1; }; \
-	    for f in f32 i16; do \
+	    for f in f32 i16 i8; do \
 	        ./$(BUILD)/rlarm pil --tables $$d/tables.bin --format $$f --csv >> $(TS_DIR)/tablesize.csv.tmp; \
 	    done; \
 	done
 	@mv $(TS_DIR)/tablesize.csv.tmp $(TS_DIR)/tablesize.csv
 	@column -s, -t $(TS_DIR)/tablesize.csv
+endif
 
 # ---- on-device adaptation -------------------------------------------------------------
 # The learn image (all five functions in float, hashed into LA_SIZES cells) starts from
@@ -344,9 +407,9 @@ $(CK)/hashed/tables.bin: $(BUILD)/rlarm
 	./$(BUILD)/rlarm train --preset case2 --cycles $(CK_CYCLES) --size 4096 --out $(dir $@) --force >/dev/null
 
 CHECK_EXTRA += check-fw
-check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin | deps-firmware deps-pil
+check-fw: $(BUILD)/rlarm $(CK)/direct/tables.bin $(CK)/hashed/tables.bin $(CK)/goal/tables.bin | deps-firmware deps-pil
 	$(PYTHON) tools/fw_check.py --build $(FW) --rlarm ./$(BUILD)/rlarm --qemu $(QEMU_ARM) --qemu-rv $(QEMU_RV) \
-	    --make "$(MAKE)" $(CK)/direct/tables.bin $(CK)/hashed/tables.bin
+	    --make "$(MAKE)" --goal $(CK)/goal/tables.bin $(CK)/direct/tables.bin $(CK)/hashed/tables.bin
 
 # ---- on-line learning in the loop ------------------------------------------------------
 # The learn image of the hashed check tables under qemu, learning on-line over 30
@@ -362,12 +425,12 @@ check-fw-learn: $(BUILD)/rlarm $(CK)/hashed/tables.bin | deps-firmware deps-pil
 
 # ---- cross-target determinism ------------------------------------------------------
 # The same probe of the core's arithmetic (PCG32, Gaussian, logarithm, CMAC tiles,
-# learner updates; tests/fw/xtarget.c) built for the host, the Cortex-M4F (MPS2)
+# learner updates, the goal inputs' goal_sincosf and goal_tip; tests/fw/xtarget.c) built for the host, the Cortex-M4F (MPS2)
 # and RV32IMAFC (virt) and run under qemu, printing on the board's UART: the
 # outputs must be equal byte for byte.
 XT       := $(FW)/xtarget
 XT_CORE  := tests/fw/xtarget.c firmware/core/cmac.c firmware/core/learner.c \
-            firmware/core/prng.c
+            firmware/core/prng.c firmware/core/goal.c
 XT_APP   := $(XT_CORE) firmware/ctrl/ctrl.c tests/fw/xtarget_main.c
 $(XT)/xtarget_host: $(XT_CORE) tests/fw/xtarget_host.c tests/fw/xtarget.h firmware/firmware.mk
 	@mkdir -p $(dir $@)
@@ -395,3 +458,66 @@ check-xtarget: $(XT)/xtarget_host $(XT)/xtarget.elf $(XT)/xtarget_rv32.elf | dep
 	        echo "check-xtarget: host and $$name agree on all $$(wc -l < $(XT)/host.txt) lines"; \
 	    else echo "check-xtarget: host and $$name differ:"; diff $(XT)/host.txt $(XT)/mcu.txt; exit 1; fi; \
 	done
+
+# ---- the goal build's controller (RLARM_GOAL_INPUTS = 2) ----------------------------
+# tests/goal/check_ctrl_goal.c on the core and the controller built as build/rlarm-goal
+# builds them: ctrl_set_dest, the goal inputs inside ctrl_step against goal_inputs,
+# bad sensors and destinations, ctrl_init's goal checks.
+CTRL_GOAL_DEFS := -DRLARM_GOAL_INPUTS=2 -DRLARM_CMAC_CAPACITY=262144u -DRLARM_CTRL_LEARN=1
+$(BUILD)/ctrl_goal: tests/goal/check_ctrl_goal.c $(CORE_SRC) $(CTRL_SRC) trainer/io/ctab.c $(FW_HDRS) \
+                    firmware/firmware.mk | deps-check
+	@mkdir -p $(dir $@)
+	$(CC) $(CORE_WARN) $(TEST_WARN) $(CFLAGS) $(FPFLAGS) $(CTRL_GOAL_DEFS) -Iinclude -Itrainer \
+	    $(filter %.c,$^) -o $@ $$(pkg-config --cflags --libs check) -lm
+.PHONY: check-ctrl-goal
+CHECK_EXTRA += check-ctrl-goal
+check-ctrl-goal: $(BUILD)/ctrl_goal
+	CK_FORK=no ./$(BUILD)/ctrl_goal
+
+# ---- goal images: the destination as input (RLARM_GOAL_INPUTS = 2) -------------------
+#   make firmware-goal   build/fw/goal-{f32,i16,i8}/rlarm_fw.elf (MPS2 AN386) from
+#                        EXPORT_TABLES_GOAL (a run of build/rlarm-goal; trained first if
+#                        missing): the mu tables, the goal geometry, ctrl_set_dest on "D"
+#   make pil-goal        each under qemu in closed loop with build/rlarm-goal over the
+#                        first PIL_GOAL_STARTS (start, D) pairs of the goal evaluation set
+#   make check-fw-goal   (make check) both on 10-cycle goal tables of 2^16 cells: export,
+#                        the three images, PIL bit-equal over PIL_GOAL_CHECK pairs each
+EXPORT_TABLES_GOAL ?= runs/goal-s1/tables.bin
+FWG_VARIANTS := goal-f32 goal-i16 goal-i8
+PIL_GOAL_STARTS ?= 200
+PIL_GOAL_CHECK  ?= 100
+$(foreach f,f32 i16 i8,$(eval FW_EXPORT_goal-$(f) := --format $(f) --functions mu))
+$(foreach v,$(FWG_VARIANTS),$(eval $(call fw_export_rule,$(FW)/$(v),$(EXPORT_TABLES_GOAL),$(FW_EXPORT_$(v)))))
+$(foreach v,$(FWG_VARIANTS),$(eval $(call fw_image_rule,$(FW)/$(v),$(FW)/$(v),mps2,$(FWG_DEFS))))
+FWG_ELFS := $(foreach v,$(FWG_VARIANTS),$(FW)/$(v)/rlarm_fw.elf)
+
+runs/goal-s1/tables.bin:
+	$(MAKE) train CASE=goal SEED=1
+
+.PHONY: firmware-goal pil-goal check-fw-goal
+firmware-goal: $(FWG_ELFS)
+	@for v in $(FWG_VARIANTS); do \
+	    echo "== $(FW)/$$v/rlarm_fw.elf (goal inputs, tables $${v#goal-}, mu)"; \
+	    $(PYTHON) tools/fw_report.py size $(FW)/$$v; \
+	    $(PYTHON) tools/fw_report.py stack $(FW)/$$v ctrl_step; \
+	done
+
+pil-goal: $(BUILD)/rlarm-goal $(FWG_ELFS)
+	@if ! command -v $(QEMU_ARM) >/dev/null 2>&1; then \
+	    echo "pil-goal: SKIPPED: $(QEMU_ARM) not found (sh tools/deps.sh pil installs it)"; exit 0; fi; \
+	for v in $(FWG_VARIANTS); do \
+	    ./$(BUILD)/rlarm-goal pil --tables $(EXPORT_TABLES_GOAL) --format $${v#goal-} \
+	        --firmware $(FW)/$$v/rlarm_fw.elf --qemu $(QEMU_ARM) --starts $(PIL_GOAL_STARTS) $(PIL_ARGS) || exit 1; \
+	done
+
+$(CK)/goal/tables.bin: $(BUILD)/rlarm-goal
+	@mkdir -p $(dir $@)
+	./$(BUILD)/rlarm-goal train --preset goal --cycles $(CK_CYCLES) --size 65536 --out $(dir $@) --force >/dev/null
+
+CHECK_EXTRA += check-fw-goal
+check-fw-goal: $(BUILD)/rlarm-goal $(CK)/goal/tables.bin | deps-firmware deps-pil
+	@$(MAKE) --no-print-directory firmware-goal EXPORT_TABLES_GOAL=$(CK)/goal/tables.bin \
+	    FW=$(CK)/goal/fw > $(CK)/goal/fw.log 2>&1 || { cat $(CK)/goal/fw.log; exit 1; }
+	@grep -E '^(==|flash)' $(CK)/goal/fw.log
+	@$(MAKE) --no-print-directory pil-goal EXPORT_TABLES_GOAL=$(CK)/goal/tables.bin \
+	    FW=$(CK)/goal/fw PIL_GOAL_STARTS=$(PIL_GOAL_CHECK)

@@ -8,7 +8,10 @@
  * stdio (our pipes); every control step the host sends the state as the hex of
  * its float bits ("S x0 x1 x2 x3", two more words per further joint), the firmware
  * answers "T tau0 tau1 flags" (a torque word per joint, then the flags),
- * the host integrates. Start by start, outcome, steps and every torque's bits must
+ * the host integrates. Goal builds (build/rlarm-goal) run the goal evaluation set's
+ * (start, D) pairs: whenever a pair's destination changes, the host controller
+ * gets it by ctrl_set_dest and the firmware by "D dx dy" (the float D of the
+ * trainer's goal inputs). Start by start, outcome, steps and every torque's bits must
  * equal the host reference's; any difference fails the command (exit 1).
  */
 #include <stddef.h>
@@ -45,14 +48,37 @@ typedef struct {
     pil_link_t link;       /* PIL: the firmware under qemu */
     long mismatches;       /* steps whose torques or flags differ */
     long steps_checked;    /* steps compared */
+#if RLARM_GOAL_INPUTS > 0
+    float fw_dest[2];      /* the destination the firmware has, when fw_has_dest */
+    int fw_has_dest;
+#endif
 } pil_ctx_t;
+
+#if RLARM_GOAL_INPUTS > 0
+/* The trial's destination as the trainer's goal inputs take it (float), 1 when it is
+ * not have[0..1] (or have_it is 0): the controller must be told. */
+static int dest_changed(const double dest[2], const float have[2], int have_it, float d[2])
+{
+    d[0] = (float)dest[0];
+    d[1] = (float)dest[1];
+    return !have_it || pil_f2u(d[0]) != pil_f2u(have[0]) || pil_f2u(d[1]) != pil_f2u(have[1]);
+}
+#endif
 
 static int host_policy(void *vctx, const arm_state_t *s, const double dest[2],
                        double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
-    (void)dest;
     float x[RLARM_INPUTS], t[RLARM_JOINTS];
+#if RLARM_GOAL_INPUTS > 0
+    float d[2];
+    if (dest_changed(dest, c->ctrl.dest, (int)c->ctrl.have_dest, d) &&
+        ctrl_set_dest(&c->ctrl, d) != CTRL_OK)
+        return cli_fail(CMD, 3, "start %d: ctrl_set_dest refused D = (%g, %g)", c->start,
+                        (double)d[0], (double)d[1]);
+#else
+    (void)dest;
+#endif
     trainer_input(s, x);
     const uint32_t flags = ctrl_step(&c->ctrl, x, t);
     if (c->step < c->max_steps) {
@@ -74,10 +100,23 @@ static int pil_policy(void *vctx, const arm_state_t *s, const double dest[2],
                       double tau[RLARM_JOINTS], double *v)
 {
     pil_ctx_t *c = vctx;
-    (void)dest;
     float x[RLARM_INPUTS];
     char line[128];
     uint32_t tf[PIL_WORDS];
+#if RLARM_GOAL_INPUTS > 0
+    float d[2];
+    if (dest_changed(dest, c->fw_dest, c->fw_has_dest, d)) {
+        const int drc = pil_link_dest(&c->link, d);
+        if (drc != PIL_OK)
+            return cli_fail(CMD, 3, "start %d: the firmware's destination: %s", c->start,
+                            pil_strerror(drc));
+        c->fw_dest[0] = d[0];
+        c->fw_dest[1] = d[1];
+        c->fw_has_dest = 1;
+    }
+#else
+    (void)dest;
+#endif
     trainer_input(s, x);
     const int rc = pil_link_step(&c->link, x, tf, line, sizeof line);
     if (rc == PIL_E_SILENT)
@@ -118,15 +157,15 @@ typedef struct {
     const char *adapt;                          /* --adapt: the scenario the arm learns on */
 } pil_opts_t;
 
-/* Table formats, in the order of CTRL_FMT_F32, CTRL_FMT_I16. */
-static const char *const formats[] = {"f32", "i16", NULL};
+/* Table formats, indexed by CTRL_FMT_F32, CTRL_FMT_I16, CTRL_FMT_I8. */
+static const char *const formats[] = {"f32", "i16", "i8", NULL};
 
 #define O(f) offsetof(pil_opts_t, f)
 static const cli_opt_t pil_opts[] = {
     {"--tables", CLI_STRING, "FILE", O(tables), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "trained tables (default runs/last/tables.bin)"},
     {"--format", CLI_ENUM, NULL, O(format), 0, 0, 0, formats, NULL, 0,
-     "the controller's tables: float32 or int16 quantized (default f32)"},
+     "the controller's tables: float32, int16 or int8 quantized (default f32)"},
     {"--firmware", CLI_STRING, "ELF", O(elf), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
      "also run ELF under qemu in closed loop: processor in the loop"},
     {"--qemu", CLI_STRING, "PATH", O(qemu), 0, IO_NAME_MAX, 0, NULL, NULL, 0,
@@ -149,7 +188,7 @@ static const cli_opt_t pil_opts[] = {
 const cli_cmd_t cli_pil = {
     CMD, "the firmware's controller in closed loop (host, or qemu: PIL)",
     "Evaluates the controller (firmware/ctrl, greedy tau = mu(x)) with the tables in\n"
-    "float32 or int16 from the fixed start set, on the host. With --firmware, also runs\n"
+    "float32, int16 or int8 from the fixed start set, on the host. With --firmware, also runs\n"
     "ELF under qemu (-M --machine) in closed loop and requires the same outcome, steps\n"
     "and torque bits at every start. --csv's flash_bytes: the mu tables, one per joint.\n"
     "--learn N runs ctrl_learn_step over N trials instead (rlarm_ctrl.h), from random\n"
@@ -176,6 +215,8 @@ int cmd_pil(int argc, char **argv)
     const eval_start_t *starts = set.starts;
     const int n = set.n < (int)o.starts ? set.n : (int)o.starts;
     if (o.learn) {
+        if (RLARM_GOAL_INPUTS > 0) /* pil_learn's episodes have no destination to give */
+            return cli_error(CMD, "--learn: not in a goal build (the destination is an input)");
         static scenario_t arm;
         char err[512];
         arm = *scn;
@@ -189,8 +230,10 @@ int cmd_pil(int argc, char **argv)
     /* The descriptor, as the exporter writes it into the header. */
     static ctab_t ct;
     const uint32_t size = meta->layout.size;
-    ctab_build(&ct, &meta->layout, weights, meta->dt, o.format == 1 ? CTRL_FMT_I16 : CTRL_FMT_F32,
-               CTAB_MU);
+    ctab_build(&ct, &meta->layout, weights, meta->dt, (uint32_t)o.format, CTAB_MU);
+#if RLARM_GOAL_INPUTS > 0
+    ctab_set_goal(&ct, &meta->goal);
+#endif
     const ctrl_tables_t *tab = &ct.tab;
     static pil_ctx_t ctx;
     ctrl_limits_t lim;
@@ -229,7 +272,7 @@ int cmd_pil(int argc, char **argv)
     eval_tally_t hc;
     eval_tally(starts, host_res, n, 0, &hc);
     if (csv) {
-        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * (unsigned)RLARM_JOINTS * (tab->format == CTRL_FMT_I16 ? 2u : 4u)),
+        printf("%u,%u,%s,%d,%d,%d,%d\n", (unsigned)size, (unsigned)(size * (unsigned)RLARM_JOINTS * (tab->format == CTRL_FMT_F32 ? 4u : tab->format == CTRL_FMT_I16 ? 2u : 1u)),
                format, hc.success, hc.collision, hc.timeout, n);
         free(ctx.rec);
         return 0;
@@ -260,11 +303,11 @@ int cmd_pil(int argc, char **argv)
         cli_error(CMD, "%s: unexpected banner '%s': %s", elf, line, pil_strerror(brc));
         bad = 1;
     } else if (pil_file_crc(tables, &crc) != 0 || bn.crc != crc ||
-               bn.layout_id != pil_layout_id(&meta->layout) || bn.format != tab->format ||
+               bn.layout_id != pil_layout_id(&meta->layout, &meta->goal) || bn.format != tab->format ||
                bn.size != size) {
         cli_error(CMD, "%s was built from other tables or format (banner '%s'; %s: crc %08x "
                   "layout %08x format %u)",
-                  elf, line, tables, (unsigned)crc, (unsigned)pil_layout_id(&meta->layout),
+                  elf, line, tables, (unsigned)crc, (unsigned)pil_layout_id(&meta->layout, &meta->goal),
                   (unsigned)tab->format);
         bad = 1;
     }
