@@ -413,6 +413,22 @@ typedef struct {
 /* File scope: arm_step's callers keep no state for it (one thread, as cspace.c). */
 static clear_map_t clear_map = {.n_obstacles = -1};
 
+/* 1 when the map m holds the limits and obstacles of s (compared by value). */
+static int same_geometry(const clear_map_t *m, const scenario_t *s)
+{
+    if (m->n_obstacles != s->n_obstacles)
+        return 0;
+    for (int j = 0; j < 2; j++)
+        if (m->lim[j] != s->th_min[j] || m->lim[2 + j] != s->th_max[j])
+            return 0;
+    for (int k = 0; k < s->n_obstacles; k++) {
+        const scn_rect_t *a = &m->obs[k], *b = &s->obs[k];
+        if (a->x0 != b->x0 || a->y0 != b->y0 || a->x1 != b->x1 || a->y1 != b->y1)
+            return 0;
+    }
+    return 1;
+}
+
 /* The map of s: clear_map, emptied first if it belonged to other limits or
  * obstacles (a few compares per control step); NULL for a scenario with an
  * impossible obstacle count. */
@@ -421,15 +437,15 @@ static clear_map_t *clear_map_of(const scenario_t *s)
     clear_map_t *m = &clear_map;
     if (s->n_obstacles < 0 || s->n_obstacles > SCN_MAX_OBSTACLES)
         return NULL;
-    const size_t obs_bytes = (size_t)s->n_obstacles * sizeof(scn_rect_t);
-    if (m->n_obstacles == s->n_obstacles && memcmp(m->lim, s->th_min, sizeof s->th_min) == 0 &&
-        memcmp(m->lim + 2, s->th_max, sizeof s->th_max) == 0 &&
-        memcmp(m->obs, s->obs, obs_bytes) == 0)
+    if (same_geometry(m, s))
         return m;
-    memcpy(m->lim, s->th_min, sizeof s->th_min);
-    memcpy(m->lim + 2, s->th_max, sizeof s->th_max);
+    for (int j = 0; j < 2; j++) {
+        m->lim[j] = s->th_min[j];
+        m->lim[2 + j] = s->th_max[j];
+    }
     m->n_obstacles = s->n_obstacles;
-    memcpy(m->obs, s->obs, obs_bytes);
+    for (int k = 0; k < s->n_obstacles; k++)
+        m->obs[k] = s->obs[k];
     for (int j = 0; j < 2; j++) {
         m->width[j] = (s->th_max[j] - s->th_min[j]) / CLEAR_N;
         m->inv_width[j] = 1.0 / m->width[j];
