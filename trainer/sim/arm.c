@@ -403,9 +403,11 @@ static const double clear_margin[CLEAR_LEVELS] = {-1.0,  0.005, 0.007, 0.01, 0.0
                                                   0.11,  0.16,  0.23,  0.32, 0.45};
 
 typedef struct {
-    double lim[4];                          /* the limits it belongs to: th_min, th_max */
-    int n_obstacles;                        /* and the obstacles; -1 until the first use */
-    scn_rect_t obs[SCN_MAX_OBSTACLES];
+    /* the bytes of the limits (th_min, th_max) and obstacles it belongs to: compared as
+     * bytes, a few memcmps per control step (by value they cost 1% of the step) */
+    unsigned char lim[4 * sizeof(double)];
+    unsigned char obs[SCN_MAX_OBSTACLES * sizeof(scn_rect_t)];
+    int n_obstacles;                        /* -1 until the first use */
     double width[2], inv_width[2];          /* cell width per joint, rad, and 1 / it */
     unsigned char level[CLEAR_N * CLEAR_N]; /* each cell's level or CLEAR_UNKNOWN, th1 slowest */
 } clear_map_t;
@@ -413,39 +415,24 @@ typedef struct {
 /* File scope: arm_step's callers keep no state for it (one thread, as cspace.c). */
 static clear_map_t clear_map = {.n_obstacles = -1};
 
-/* 1 when the map m holds the limits and obstacles of s (compared by value). */
-static int same_geometry(const clear_map_t *m, const scenario_t *s)
-{
-    if (m->n_obstacles != s->n_obstacles)
-        return 0;
-    for (int j = 0; j < 2; j++)
-        if (m->lim[j] != s->th_min[j] || m->lim[2 + j] != s->th_max[j])
-            return 0;
-    for (int k = 0; k < s->n_obstacles; k++) {
-        const scn_rect_t *a = &m->obs[k], *b = &s->obs[k];
-        if (a->x0 != b->x0 || a->y0 != b->y0 || a->x1 != b->x1 || a->y1 != b->y1)
-            return 0;
-    }
-    return 1;
-}
-
 /* The map of s: clear_map, emptied first if it belonged to other limits or
- * obstacles (a few compares per control step); NULL for a scenario with an
- * impossible obstacle count. */
+ * obstacles; NULL for a scenario with an impossible obstacle count. */
 static clear_map_t *clear_map_of(const scenario_t *s)
 {
     clear_map_t *m = &clear_map;
     if (s->n_obstacles < 0 || s->n_obstacles > SCN_MAX_OBSTACLES)
         return NULL;
-    if (same_geometry(m, s))
+    const unsigned char *lo = (const unsigned char *)s->th_min;
+    const unsigned char *hi = (const unsigned char *)s->th_max;
+    const unsigned char *obs = (const unsigned char *)s->obs;
+    const size_t half = sizeof s->th_min, obs_len = (size_t)s->n_obstacles * sizeof(scn_rect_t);
+    if (m->n_obstacles == s->n_obstacles && memcmp(m->lim, lo, half) == 0 &&
+        memcmp(m->lim + half, hi, half) == 0 && memcmp(m->obs, obs, obs_len) == 0)
         return m;
-    for (int j = 0; j < 2; j++) {
-        m->lim[j] = s->th_min[j];
-        m->lim[2 + j] = s->th_max[j];
-    }
+    memcpy(m->lim, lo, half);
+    memcpy(m->lim + half, hi, half);
+    memcpy(m->obs, obs, obs_len);
     m->n_obstacles = s->n_obstacles;
-    for (int k = 0; k < s->n_obstacles; k++)
-        m->obs[k] = s->obs[k];
     for (int j = 0; j < 2; j++) {
         m->width[j] = (s->th_max[j] - s->th_min[j]) / CLEAR_N;
         m->inv_width[j] = 1.0 / m->width[j];
