@@ -61,7 +61,7 @@ static int dest_changed(const double dest[2], const float have[2], int have_it, 
 {
     d[0] = (float)dest[0];
     d[1] = (float)dest[1];
-    return !have_it || pil_f2u(d[0]) != pil_f2u(have[0]) || pil_f2u(d[1]) != pil_f2u(have[1]);
+    return !have_it || rlarm_f2u(d[0]) != rlarm_f2u(have[0]) || rlarm_f2u(d[1]) != rlarm_f2u(have[1]);
 }
 #endif
 
@@ -85,7 +85,7 @@ static int host_policy(void *vctx, const arm_state_t *s, const double dest[2],
         uint32_t *r = c->rec + ((size_t)c->start * (size_t)c->max_steps + (size_t)c->step) *
                                    (size_t)PIL_WORDS;
         for (int j = 0; j < RLARM_JOINTS; j++)
-            r[j] = pil_f2u(t[j]);
+            r[j] = rlarm_f2u(t[j]);
         r[RLARM_JOINTS] = flags;
     }
     c->step++;
@@ -140,7 +140,7 @@ static int pil_policy(void *vctx, const arm_state_t *s, const double dest[2],
     }
     c->step++;
     for (int j = 0; j < RLARM_JOINTS; j++)
-        tau[j] = pil_u2f(tf[j]);
+        tau[j] = rlarm_u2f(tf[j]);
     if (v)
         *v = 0.0;
     return 0;

@@ -53,7 +53,7 @@ static int learn_step(void *vctx, const float *x, float r, int end, float *tau)
             return cli_error(c->cmd, "firmware said '%s' at trial %d", line, c->trial), 3;
         uint32_t host[PIL_WORDS];
         for (int j = 0; j < RLARM_JOINTS; j++)
-            host[j] = pil_f2u(t[j]);
+            host[j] = rlarm_f2u(t[j]);
         host[RLARM_JOINTS] = flags;
         if (memcmp(host, tf, sizeof tf) != 0) {
             if (c->mismatches < 5) {

@@ -26,20 +26,6 @@ const char *pil_strerror(int status)
     return k >= 0 && k < (int)(sizeof name / sizeof name[0]) ? name[k] : "unknown status";
 }
 
-uint32_t pil_f2u(float f)
-{
-    uint32_t u;
-    memcpy(&u, &f, sizeof u);
-    return u;
-}
-
-float pil_u2f(uint32_t u)
-{
-    float f;
-    memcpy(&f, &u, sizeof f);
-    return f;
-}
-
 /* One line from the firmware into line (NUL-terminated, no newline). 0, or -1 on
  * timeout, EOF or overflow. */
 static int fw_line(pil_link_t *c, char *line, size_t cap)
@@ -203,14 +189,14 @@ int pil_link_step(pil_link_t *l, const float x[RLARM_STATE], uint32_t tf[PIL_WOR
 {
     uint32_t w[RLARM_STATE];
     for (int i = 0; i < RLARM_STATE; i++)
-        w[i] = pil_f2u(x[i]);
+        w[i] = rlarm_f2u(x[i]);
     return exchange(l, 'S', w, RLARM_STATE, tf, line, cap);
 }
 
 int pil_link_dest(pil_link_t *l, const float d[2])
 {
     char out[32], line[64];
-    snprintf(out, sizeof out, "D %08x %08x\n", (unsigned)pil_f2u(d[0]), (unsigned)pil_f2u(d[1]));
+    snprintf(out, sizeof out, "D %08x %08x\n", (unsigned)rlarm_f2u(d[0]), (unsigned)rlarm_f2u(d[1]));
     if (fw_send(l, out) != 0 || fw_line(l, line, sizeof line) != 0)
         return PIL_E_SILENT;
     return strcmp(line, "OK") != 0 ? PIL_E_PROTOCOL : PIL_OK;
@@ -221,8 +207,8 @@ int pil_link_learn(pil_link_t *l, const float x[RLARM_STATE], float r, int end,
 {
     uint32_t w[RLARM_STATE + 2];
     for (int i = 0; i < RLARM_STATE; i++)
-        w[i] = pil_f2u(x[i]);
-    w[RLARM_STATE] = pil_f2u(r);
+        w[i] = rlarm_f2u(x[i]);
+    w[RLARM_STATE] = rlarm_f2u(r);
     w[RLARM_STATE + 1] = (uint32_t)end;
     return exchange(l, 'L', w, RLARM_STATE + 2, tf, line, cap);
 }
@@ -263,15 +249,15 @@ uint32_t pil_layout_id(const cmac_layout_t *L, const goal_geom_t *g)
             p[k] = (unsigned char)(head[i] >> (8 * k));
     for (int part = 0; part < 3; part++)
         for (int i = 0; i < RLARM_INPUTS; i++, p += 4) {
-            const uint32_t u = part == 0   ? pil_f2u(L->lo[i])
-                               : part == 1 ? pil_f2u(L->width[i])
+            const uint32_t u = part == 0   ? rlarm_f2u(L->lo[i])
+                               : part == 1 ? rlarm_f2u(L->width[i])
                                            : L->q[i];
             for (int k = 0; k < 4; k++)
                 p[k] = (unsigned char)(u >> (8 * k));
         }
 #if RLARM_GOAL_INPUTS > 0
     for (int i = 0; i <= RLARM_JOINTS; i++, p += 4) {
-        const uint32_t u = i == 0 ? g->enc : pil_f2u(g->link[i - 1]);
+        const uint32_t u = i == 0 ? g->enc : rlarm_f2u(g->link[i - 1]);
         for (int k = 0; k < 4; k++)
             p[k] = (unsigned char)(u >> (8 * k));
     }

@@ -98,8 +98,4 @@ uint32_t pil_layout_id(const cmac_layout_t *L, const goal_geom_t *g);
 /* The CRC-32 stored at the end of a tables file. 0, or -1. */
 int pil_file_crc(const char *path, uint32_t *crc);
 
-/* The bits of a float, and back. */
-uint32_t pil_f2u(float f);
-float pil_u2f(uint32_t u);
-
 #endif /* RLARM_PIL_LINK_H */
