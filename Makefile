@@ -117,16 +117,21 @@ J3_SRC    := $(CORE_SRC) $(CTRL_SRC) $(filter-out $(SIM_2_SRC),$(wildcard traine
 J3_O      := $(call obj,$(BUILD)/host3,$(J3_SRC))
 J3_MAIN_O := $(call obj,$(BUILD)/host3,trainer/app/main.c)
 
-$(BUILD)/host3/firmware/%.o: firmware/%.c Makefile | deps-build
-	@mkdir -p $(dir $@)
-	$(CC) $(CORE_WARN) $(HOST_CFLAGS) $(J3_DEFS) $(FW_INC) -c $< -o $@
+# host_variant DIR DEFS: the objects of a trainer built again with other core sizes,
+# in $(BUILD)/DIR, as build/rlarm's (link-time optimization included).
+define host_variant
+$(BUILD)/$(1)/firmware/%.o: firmware/%.c Makefile | deps-build
+	@mkdir -p $$(dir $$@)
+	$$(CC) $$(CORE_WARN) $$(HOST_CFLAGS) $$(HOST_LTO) $(2) $$(FW_INC) -c $$< -o $$@
 
-$(BUILD)/host3/trainer/%.o: trainer/%.c Makefile | deps-build
-	@mkdir -p $(dir $@)
-	$(CC) $(call trainer_warn,$<) $(HOST_CFLAGS) $(J3_DEFS) $(INC) -c $< -o $@
+$(BUILD)/$(1)/trainer/%.o: trainer/%.c Makefile | deps-build
+	@mkdir -p $$(dir $$@)
+	$$(CC) $$(call trainer_warn,$$<) $$(HOST_CFLAGS) $$(HOST_LTO) $(2) $$(INC) -c $$< -o $$@
+endef
 
+$(eval $(call host_variant,host3,$(J3_DEFS)))
 $(BUILD)/rlarm3: $(J3_MAIN_O) $(J3_O)
-	$(CC) $(CFLAGS) $^ -o $@ -lm
+	$(CC) $(CFLAGS) $(FPFLAGS) $(HOST_LTO) $^ -o $@ -lm
 
 # ---- the goal-conditioned trainer: the destination as two more CMAC inputs -------
 # build/rlarm-goal (preset goal, Section 9.2) is the two-link arm with
@@ -138,16 +143,9 @@ GOAL_SRC    := $(CORE_SRC) $(CTRL_SRC) $(SIM_SRC) $(LEARN_SRC) $(IO_SRC) $(APP_S
 GOAL_O      := $(call obj,$(BUILD)/hostg,$(GOAL_SRC))
 GOAL_MAIN_O := $(call obj,$(BUILD)/hostg,trainer/app/main.c)
 
-$(BUILD)/hostg/firmware/%.o: firmware/%.c Makefile | deps-build
-	@mkdir -p $(dir $@)
-	$(CC) $(CORE_WARN) $(HOST_CFLAGS) $(GOAL_DEFS) $(FW_INC) -c $< -o $@
-
-$(BUILD)/hostg/trainer/%.o: trainer/%.c Makefile | deps-build
-	@mkdir -p $(dir $@)
-	$(CC) $(call trainer_warn,$<) $(HOST_CFLAGS) $(GOAL_DEFS) $(INC) -c $< -o $@
-
+$(eval $(call host_variant,hostg,$(GOAL_DEFS)))
 $(BUILD)/rlarm-goal: $(GOAL_MAIN_O) $(GOAL_O)
-	$(CC) $(CFLAGS) $^ -o $@ -lm
+	$(CC) $(CFLAGS) $(FPFLAGS) $(HOST_LTO) $^ -o $@ -lm
 
 # ---- train: the quick start's main job --------------------------------------
 # Replaces the run in $(OUT); runs/last points at the latest one. SCENARIO=FILE trains
