@@ -103,11 +103,16 @@ TIDY_CHECKS := -*,bugprone-*,-bugprone-easily-swappable-parameters,$\
                misc-redundant-expression
 TIDY_SRC  := $(CORE_SRC) $(CTRL_SRC) $(TRAINER_SRC) trainer/app/main.c $(wildcard tests/fuzz/*.c)
 TIDY_ARGS := -std=c99 $(FPFLAGS) $(INC) -D_POSIX_C_SOURCE=200809L -DRLARM_CTRL_LEARN=1
+# The three-link and goal builds compile other branches of the same sources.
+TIDY_J3   := $(sort $(J3_SRC)) trainer/app/main.c
+TIDY_GOAL := $(GOAL_SRC) trainer/app/main.c
 
 check-static: | deps-check
 	cppcheck $(CPPCHECK_FLAGS) firmware trainer
 	clang-tidy --quiet --checks='$(TIDY_CHECKS)' --warnings-as-errors='*' $(TIDY_SRC) -- $(TIDY_ARGS)
 	clang-tidy --quiet --checks='$(TIDY_CHECKS)' --warnings-as-errors='*' $(CTRL_SRC) -- $(TIDY_ARGS) -URLARM_CTRL_LEARN
+	clang-tidy --quiet --checks='$(TIDY_CHECKS)' --warnings-as-errors='*' $(TIDY_J3) -- $(TIDY_ARGS) $(J3_DEFS)
+	clang-tidy --quiet --checks='$(TIDY_CHECKS)' --warnings-as-errors='*' $(TIDY_GOAL) -- $(TIDY_ARGS) $(GOAL_DEFS)
 	@echo "check-static: cppcheck and clang-tidy clean"
 
 # ---- fuzzing --------------------------------------------------------------------------

@@ -144,8 +144,8 @@ int eval_goal_pairs(const scenario_t *s, cspace_t *map, int jump, eval_start_t *
     }
     for (int c = 0; c < EVAL_GOAL_GRID_N * EVAL_GOAL_GRID_N; c++) {
         const double half = 0.5 * (EVAL_GOAL_GRID_N - 1);
-        const double d[2] = {(c % EVAL_GOAL_GRID_N - half) * EVAL_GOAL_GRID_STEP,
-                             (c / EVAL_GOAL_GRID_N - half) * EVAL_GOAL_GRID_STEP};
+        const int col = c % EVAL_GOAL_GRID_N, row = c / EVAL_GOAL_GRID_N;
+        const double d[2] = {(col - half) * EVAL_GOAL_GRID_STEP, (row - half) * EVAL_GOAL_GRID_STEP};
         if (!grid_dest_ok(s, d))
             continue;
         for (int k = 0; k < EVAL_GOAL_GRID_STARTS; k++) {

@@ -267,8 +267,9 @@ static int check_goal(const scenario_t *s, scn_fail_t *e)
     for (int c = 0; c < ROOM_GRID * ROOM_GRID; c++) {
         double th[RLARM_JOINTS], p[RLARM_JOINTS + 1][2];
         rl_event_t ev;
-        th[0] = s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (c / ROOM_GRID + 0.5) / ROOM_GRID;
-        th[1] = s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (c % ROOM_GRID + 0.5) / ROOM_GRID;
+        const int row = c / ROOM_GRID, col = c % ROOM_GRID;
+        th[0] = s->th_min[0] + (s->th_max[0] - s->th_min[0]) * (row + 0.5) / ROOM_GRID;
+        th[1] = s->th_min[1] + (s->th_max[1] - s->th_min[1]) * (col + 0.5) / ROOM_GRID;
         arm_points(s, th, p);
         count += !arm_collides(s, th, &ev) && scn_dest_clear(s, p[RLARM_JOINTS]);
     }
