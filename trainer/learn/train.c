@@ -30,6 +30,29 @@ void preset_scale_joints(const scenario_t *s, learner_params_t *p)
     }
 }
 
+/* The layout of the joint columns in lo, width, q with the goal inputs' columns
+ * (goal builds: goal_q elements each over PRESET_GOAL_SPAN from PRESET_GOAL_LO), in
+ * size cells; size 0: direct in K prod(Q) cells, but three links hashed into
+ * PRESET_3LINK_SIZE (4 x 12^3 x 6^3 = 1.5 M cells direct) and a goal layout direct
+ * only when it fits in PRESET_GOAL_SIZE cells, else hashed into them. 0, or -1. */
+static int layout_set(cmac_layout_t *L, float lo[RLARM_INPUTS], float width[RLARM_INPUTS],
+                      uint32_t q[RLARM_INPUTS], uint32_t goal_q, uint32_t size)
+{
+    uint64_t direct = RLARM_CMAC_K;
+    for (int i = RLARM_STATE; i < RLARM_INPUTS; i++) {
+        lo[i] = PRESET_GOAL_LO;
+        width[i] = PRESET_GOAL_SPAN / (float)goal_q;
+        q[i] = goal_q;
+    }
+    for (int i = 0; i < RLARM_INPUTS; i++)
+        direct *= q[i];
+    if (size == 0u)
+        size = RLARM_JOINTS > 2                                          ? PRESET_3LINK_SIZE
+               : RLARM_GOAL_INPUTS > 0 && direct > PRESET_GOAL_SIZE ? PRESET_GOAL_SIZE
+                                                                     : (uint32_t)direct;
+    return cmac_layout_init(L, lo, width, q, size) == CMAC_OK ? 0 : -1;
+}
+
 int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p)
 {
     float pos_width;
@@ -50,7 +73,7 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
     if (joints != RLARM_JOINTS)
         return -1; /* a preset for another build */
     float lo[RLARM_INPUTS], width[RLARM_INPUTS];
-    uint32_t q[RLARM_INPUTS], direct = RLARM_CMAC_K;
+    uint32_t q[RLARM_INPUTS];
     for (int j = 0; j < RLARM_JOINTS; j++) {
         lo[2 * j] = (float)s->th_min[j];
         width[2 * j] = pos_width;
@@ -58,56 +81,33 @@ int preset_get(const char *name, const scenario_t *s, uint32_t size, preset_t *p
         lo[2 * j + 1] = CYCLE_VEL_LO;
         width[2 * j + 1] = VEL_WIDTH;
         q[2 * j + 1] = VEL_Q;
-        direct *= pos_q * VEL_Q;
     }
+    if (layout_set(&p->layout, lo, width, q, PRESET_GOAL_Q, size) != 0)
+        return -1;
     memset(&p->goal, 0, sizeof p->goal);
 #if RLARM_GOAL_INPUTS > 0
-    for (int i = RLARM_STATE; i < RLARM_INPUTS; i++) {
-        lo[i] = PRESET_GOAL_LO;
-        width[i] = PRESET_GOAL_SPAN / (float)PRESET_GOAL_Q;
-        q[i] = PRESET_GOAL_Q;
-        direct *= PRESET_GOAL_Q;
-    }
     p->goal.enc = GOAL_ENC_ERROR;
     p->goal.link[0] = (float)ARM_L1;
     p->goal.link[1] = (float)ARM_L2;
 #endif
-    /* three links: 4 x 12^3 x 6^3 = 1.5 M cells direct; hashed by default */
-    if (size == 0u && RLARM_JOINTS > 2)
-        size = PRESET_3LINK_SIZE;
-    if (cmac_layout_init(&p->layout, lo, width, q, size ? size : direct) != CMAC_OK)
-        return -1;
     memset(p->name, 0, sizeof p->name);
     strncpy(p->name, name, sizeof p->name - 1);
     learner_default_params(&p->params);
     preset_scale_joints(s, &p->params);
-#if RLARM_GOAL_INPUTS > 0
-    return preset_goal_inputs(p, GOAL_ENC_ERROR, PRESET_GOAL_Q, size);
-#else
     return 0;
-#endif
 }
 
 #if RLARM_GOAL_INPUTS > 0
 int preset_goal_inputs(preset_t *p, uint32_t enc, uint32_t q, uint32_t size)
 {
-    cmac_layout_t *L = &p->layout;
     float lo[RLARM_INPUTS], width[RLARM_INPUTS];
     uint32_t qs[RLARM_INPUTS];
-    uint64_t direct = RLARM_CMAC_K;
     if ((enc != GOAL_ENC_ERROR && enc != GOAL_ENC_ABS) || q < 1u || q > PRESET_GOAL_MAX_Q)
         return -1;
-    for (int i = 0; i < RLARM_INPUTS; i++) {
-        const int g = i >= RLARM_STATE;
-        lo[i] = g ? PRESET_GOAL_LO : L->lo[i];
-        width[i] = g ? PRESET_GOAL_SPAN / (float)q : L->width[i];
-        qs[i] = g ? q : L->q[i];
-        direct *= qs[i];
-    }
-    /* direct when it fits in PRESET_GOAL_SIZE cells, else hashed into them */
-    if (size == 0u)
-        size = direct <= PRESET_GOAL_SIZE ? (uint32_t)direct : PRESET_GOAL_SIZE;
-    if (cmac_layout_init(L, lo, width, qs, size) != CMAC_OK)
+    memcpy(lo, p->layout.lo, sizeof lo);
+    memcpy(width, p->layout.width, sizeof width);
+    memcpy(qs, p->layout.q, sizeof qs);
+    if (layout_set(&p->layout, lo, width, qs, q, size) != 0)
         return -1;
     p->goal.enc = enc;
     return 0;
